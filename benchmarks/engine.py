@@ -94,9 +94,7 @@ def main() -> None:
 
     from trackdamage.config import RunConfig
     from trackdamage.simulation import Simulation
-    from trackdamage.solver import kernel as K
-    from trackdamage.solver.engine import integrate
-    from trackdamage.solver.reference import pure_python_kernel
+    from trackdamage.solver import integrate
 
     cfg = RunConfig(speed_kmh=90, flat_length_mm=40, distance_m=args.distance, dt_ms=0.05)
     Simulation(cfg.updated(distance_m=9.0), model="vertical").run()  # warm (cache load) in this process
@@ -113,9 +111,7 @@ def main() -> None:
     for mode in ("table", "direct"):
         sim = Simulation(cfg.updated(distance_m=9.0, irregularity="none"), creep_mode=mode, model="vertical")
         m = sim.model
-        m.P[K.P_FLAT_ON] = 0.0
-        m.P[K.P_FLAT_PHASE] = -sim.speed * 2.0e-3 - sim.flat.half_width
-        m.P[K.P_RAMP_T] = 0.0
+        m.set(DEF_ON=0.0, DEF_PHASE=-sim.speed * 2.0e-3 - sim.flat.half_width, RAMP_T=0.0)
         q0 = sim.static_equilibrium()
         n = int(round(args.span_ms * 1e-3 / sim.dt))
         integrate(m, q0, np.zeros_like(q0), 10, sim.dt)  # warm
@@ -123,10 +119,10 @@ def main() -> None:
         hc = integrate(m, q0, np.zeros_like(q0), n, sim.dt)
         tc = time.perf_counter() - t0
         t0 = time.perf_counter()
-        hp = integrate(m, q0, np.zeros_like(q0), n, sim.dt, kernel=pure_python_kernel())
+        hp = integrate(m, q0, np.zeros_like(q0), n, sim.dt, pure_python=True)
         tp = time.perf_counter() - t0
         w = sim.wheel_index
-        qc, qp = hc.N_full[:, w].max(), hp.N_full[:, w].max()
+        qc, qp = hc.recorded("Q")[:, w].max(), hp.recorded("Q")[:, w].max()
         print(f"pure-Python twin, creep {mode:6s}, {n} steps ({args.span_ms:g} ms, first impact): "
               f"numba {tc * 1e3:.2f} ms, Python {tp:.2f} s -> speed ratio {tp / tc:.0f}x; "
               f"peak N numba {qc / 1e3:.6f} kN, Python {qp / 1e3:.6f} kN, rel. diff {abs(qc - qp) / qc:.1e}; "
@@ -139,9 +135,8 @@ def full_model(distance: float) -> None:
 
     from trackdamage.config import RunConfig
     from trackdamage.simulation import Simulation
-    from trackdamage.solver import kernel_lateral as KL
-    from trackdamage.solver.lateral import integrate
-    from trackdamage.solver.reference import pure_python_kernel
+    from trackdamage.solver import integrate
+    from trackdamage.solver.variants import full as KL
 
     print(f"machine: {platform.platform()}, python {platform.python_version()}, CPUs {os.cpu_count()}, "
           f"CPU '{cpu_model()}'; one core (no parallel loops)")
@@ -153,11 +148,11 @@ def full_model(distance: float) -> None:
     def run(nx=None, hold=None, creep=True):
         sim = Simulation(cfg)
         if nx is not None:
-            sim.model.IP[KL.I_NX] = sim.model.IP[KL.I_NY] = nx
+            sim.model.set(NX=nx, NY=nx)
         if hold is not None:
-            sim.model.IP[KL.I_CREEP_HOLD] = hold
+            sim.model.set(CREEP_HOLD=hold)
         if not creep:
-            sim.model.IP[KL.I_CREEP_ON] = 0
+            sim.model.set(CREEP_ON=0)
         q0 = sim.static_equilibrium()
         sim.q_static = q0
         t0 = time.perf_counter()
@@ -167,9 +162,9 @@ def full_model(distance: float) -> None:
 
     sim, h, wall = run()
     sim_s = sim.n_steps * sim.dt
-    nx = int(sim.model.IP[KL.I_NX])
+    nx = int(sim.model.get("NX"))
     s = sim._summary_full(h, wall)
-    mode = {0: "every RK stage", 1: "once per step", 2: "midpoint stages shared"}[int(sim.model.IP[KL.I_CREEP_HOLD])]
+    mode = {0: "every RK stage", 1: "once per step", 2: "midpoint stages shared"}[int(sim.model.get("CREEP_HOLD"))]
     print(f"full model, 40 mm / 90 km/h, {distance:g} m, dt 0.05 ms, FASTSIM {nx}x{nx}, {mode}: "
           f"{sim.n_steps} steps, simulated {sim_s:.3f} s in {wall:.3f} s wall (integration) -> real-time factor "
           f"{sim_s / wall:.2f}x; Q {s['Q_kN']:.1f} kN, Y {s['Y_kN']:.2f} kN, Y_qst {s['Y_qst_kN']:.3f} kN, "
@@ -216,9 +211,7 @@ def full_model(distance: float) -> None:
     # pure-Python twin, short span through the first impact
     sim = Simulation(cfg.updated(distance_m=9.0, irregularity="none"))
     m = sim.model
-    m.P[KL.P_FLAT_ON] = 0.0
-    m.P[KL.P_FLAT_PHASE] = -sim.speed * 2.0e-3 - sim.flat.half_width
-    m.P[KL.P_RAMP_T] = 0.0
+    m.set(DEF_ON=0.0, DEF_PHASE=-sim.speed * 2.0e-3 - sim.flat.half_width, RAMP_T=0.0)
     q0 = sim.static_equilibrium()
     v0 = sim.initial_velocity(q0)
     n = 100
@@ -227,7 +220,7 @@ def full_model(distance: float) -> None:
     hc = integrate(m, q0, v0, n, sim.dt)
     tc = time.perf_counter() - t0
     t0 = time.perf_counter()
-    hp = integrate(m, q0, v0, n, sim.dt, kernel=pure_python_kernel("kernel_lateral"))
+    hp = integrate(m, q0, v0, n, sim.dt, pure_python=True)
     tp = time.perf_counter() - t0
     w = sim.wheel_index
     qc, qp = hc.full[:, w, 0].max(), hp.full[:, w, 0].max()

@@ -7,10 +7,10 @@ What is estimated:
 
 * **steps** of one run, ``distance / (V dt)``, the same expression :class:`~trackdamage.simulation.Simulation` uses;
 * **memory of the stored histories** of one run, exactly the arrays the integrators allocate
-  (:func:`trackdamage.solver.lateral.integrate`, :func:`trackdamage.solver.engine.integrate`): per step and wheel
-  the full-rate records (full model: 4 floats, vertical model: 2) plus the time vector, and every ``output_every``
-  steps the decimated state (``ndof`` floats), its time and the per-wheel outputs (full model: ``NOUT`` = 13 floats
-  per wheel, vertical model: 4), all float64;
+  (:func:`trackdamage.solver.integrate.integrate`): per step and wheel the variant's recorded outputs (full model:
+  4 floats, vertical model: 2) plus the time vector, and every ``output_every`` steps the decimated state (``ndof``
+  floats), its time and the variant's per-wheel outputs (full model: 13 floats per wheel, vertical model: 5), all
+  float64;
 * **runs** of a campaign: the product of the grid's level counts (counted, not listed) times the replicates, or the
   ``n`` of a random design, or the adaptive budget.
 
@@ -52,9 +52,6 @@ REAL_TIME_FACTOR = {"full": 2.0, "vertical": 6.0}
 REAL_TIME_FACTOR_DT_MS = 0.05
 #: a campaign expected to take longer than this (s) gets a warning on stderr
 WARN_CAMPAIGN_SECONDS = 3600.0
-#: per-wheel floats of the decimated outputs and of the full-rate records (solver/lateral.py, solver/engine.py)
-FULL_NOUT = 13
-_PER_WHEEL = {"full": (FULL_NOUT, 4), "vertical": (4, 2)}
 
 ENV_MAX_STEPS = "TRACKDAMAGE_MAX_STEPS"
 ENV_MAX_RUNS = "TRACKDAMAGE_MAX_RUNS"
@@ -125,7 +122,9 @@ def model_size(config) -> tuple[int, int]:
     from .track import build_moving_track
     from .vehicle import build_bobo
 
-    lateral = config.model == "full"
+    from .solver.variants import get_variant
+
+    lateral = get_variant(config.model).lateral
     pv, pt = load_vehicle(config.vehicle), load_track(config.track)
     bodies, _, wdefs = build_bobo(pv, lateral=lateral)
     xw = [w.x for w in wdefs[::2]]
@@ -136,7 +135,10 @@ def model_size(config) -> tuple[int, int]:
 def history_bytes(steps: float, output_every: int, ndof: int, n_wheels: int, model: str = "full") -> float:
     """Bytes of the histories one run stores (module docstring): float64 full-rate records and time vector per
     step, decimated state, time and per-wheel outputs every ``output_every`` steps."""
-    per_out, per_full = _PER_WHEEL[model]
+    from .solver.variants import get_variant
+
+    variant = get_variant(model)
+    per_out, per_full = len(variant.outputs), len(variant.record)
     n_out = math.ceil(steps / output_every)
     return 8.0 * (n_out * (ndof + 1 + n_wheels * per_out) + steps * (n_wheels * per_full + 1))
 
@@ -153,7 +155,8 @@ class RunEstimate:
 
 def wall_seconds(sim_s: float, model: str, dt_ms: float) -> float:
     """Expected wall time (s, one core) of ``sim_s`` simulated seconds at :data:`REAL_TIME_FACTOR` scaled by dt."""
-    return sim_s / REAL_TIME_FACTOR[model] * (REAL_TIME_FACTOR_DT_MS / dt_ms)
+    rtf = REAL_TIME_FACTOR.get(model, min(REAL_TIME_FACTOR.values()))  # a new variant: the slowest known
+    return sim_s / rtf * (REAL_TIME_FACTOR_DT_MS / dt_ms)
 
 
 def _fmt_dist(d: float) -> str:

@@ -8,8 +8,8 @@ Two models share the bodies, parameter sets, irregularity and flat (``Simulation
   contact tables over the lateral shift and the wheel-rail relative roll (tread and flange zones, two-point
   contact; :mod:`trackdamage.contact.tables`) with conservative Hertz normal contact per zone; longitudinal, lateral and spin creepages and FASTSIM (8 x 8 grid, called at the RK4 stages,
   the two midpoint stages sharing one call; track TOML ``full_fastsim_nx/ny``, ``full_creep_update``)
-  (:mod:`trackdamage.solver.kernel_lateral`); vertical and lateral ERRI B176 irregularities.
-* ``model="vertical"`` (**engine I**): the vertical-longitudinal model (:mod:`trackdamage.solver.kernel`).
+  (:mod:`trackdamage.solver.variants.full`); vertical and lateral ERRI B176 irregularities.
+* ``model="vertical"`` (**engine I**): the vertical-longitudinal model (:mod:`trackdamage.solver.variants.vertical`).
 
 One stated lateral convention: y is positive to the LEFT in the engine (ISO 8855 vehicle axes,
 :mod:`trackdamage.solver.system`); the excitation module's lateral irregularities (positive to the right) are
@@ -77,16 +77,23 @@ from typing import Any, Callable
 import numpy as np
 
 from .config import RunConfig
+from .contact.nominal import (ContactParameters, contact_resonance_hz, hertz_tangent_stiffness,
+                              nominal_contact_parameters)
 from .errors import InputError
 from .params import load_track, load_vehicle
-from .solver import kernel as K
-from .solver.engine import Histories, build_model, integrate, static_equilibrium
+from .solver.equilibrium import static_equilibrium
+from .solver.histories import Histories
+from .solver.integrate import integrate
+from .solver.model import build_model, configure
+from .solver.variants import RunSetup, WheelSpec, get_variant, variant_names
+from .solver.variants.vertical import CREEP_TABLE_EPS_MAX, CREEP_TABLE_POINTS, creep_table
 from .track import build_moving_track
+from .track.layout import TrackLayout, get_layout
 from .track.moving_track import rail_crown_offset
 from .vehicle import build_bobo, unsprung_motor_fraction, vehicle_mass
 
 ENGINE_VERSION = "engine-2.2.0"
-#: models: "full" = engine II (lateral dynamics, contact tables, full creep; default), "vertical" = engine I
+#: built-in models: "full" = engine II (lateral dynamics, contact tables, full creep; default), "vertical" = engine I
 MODELS = ("full", "vertical")
 
 GRAVITY = 9.81
@@ -94,71 +101,10 @@ GRAVITY = 9.81
 MAX_PENETRATION = 2.0e-3
 #: minimum number of time steps per period of the wheel-rail contact resonance
 MIN_STEPS_PER_CONTACT_PERIOD = 10
-#: FASTSIM creep-law table: points and largest eps (F = 1 beyond: every cell slips)
-CREEP_TABLE_POINTS = 4001
-CREEP_TABLE_EPS_MAX = 20.0
 #: irregularity grid spacing (m)
 IRREGULARITY_DX = 0.05
 #: wheelset flange back spacing (m): 1360 mm, EN 13715 / UIC 510-2 nominal (the contact tables' wheel placement)
 FLANGE_BACK_SPACING = 1.360
-
-
-@dataclass
-class ContactParameters:
-    """Nominal contact of the S1002 wheel on the 60E2 rail (or the profiles of the track set) at the static load."""
-
-    C_H: float
-    a0: float
-    b0: float
-    N0: float
-    G: float
-    C11: float
-    C22: float
-    C23: float
-    rolling_radius: float
-
-
-def nominal_contact_parameters(track: dict, wheel_radius: float, gauge: float, static_load: float) -> ContactParameters:
-    """C_H, ellipse and Kalker coefficients from :func:`trackdamage.contact.nominal_contact` at ``static_load``."""
-    from .contact.nominal import nominal_contact
-
-    c = track["contact"]
-    nc = nominal_contact(wheel=c["wheel_profile"], rail=c["rail_profile"], inclination=c["inclination"], gauge=gauge,
-                         wheel_radius=wheel_radius, load=static_load, E=c["young_modulus"], nu=c["poisson_ratio"])
-    return ContactParameters(C_H=float(nc.C_H), a0=float(nc.a), b0=float(nc.b), N0=float(static_load), G=float(nc.G),
-                             C11=float(nc.C11), C22=float(nc.C22), C23=float(nc.C23),
-                             rolling_radius=float(nc.rolling_radius))
-
-
-def hertz_tangent_stiffness(C_H: float, N: float) -> float:
-    """Linearised Hertz stiffness dN/d delta = 1.5 C_H^(2/3) N^(1/3) (N/m) at load N (from N = C_H delta^1.5)."""
-    return 1.5 * C_H ** (2.0 / 3.0) * N ** (1.0 / 3.0)
-
-
-def contact_resonance_hz(k_H: float, m_wheel: float, m_rail: float) -> float:
-    """Wheel-on-rail contact resonance (Hz), wheel and rail masses on the Hertz spring (Knothe & Grassie,
-    Vehicle System Dynamics 22, 1993):
-    f = (1/2pi) sqrt(k_H (1/m_w + 1/m_r))."""
-    return math.sqrt(k_H * (1.0 / m_wheel + 1.0 / m_rail)) / (2.0 * math.pi)
-
-
-def creep_table(cp: ContactParameters, mu: float, nx: int, ny: int, elliptic: bool,
-                n: int = CREEP_TABLE_POINTS, eps_max: float = CREEP_TABLE_EPS_MAX) -> np.ndarray:
-    """FASTSIM pure-longitudinal creep law F(eps) = |Fx|/(mu N) on eps = pi G a b C11 |xi| / (4 mu N), uniform grid.
-
-    For pure longitudinal creepage FASTSIM (Kalker 1982) is self-similar: with x/a, y/b and the flexibility
-    L1 = 8a/(3 C11 G) the strip equations depend on xi, a, b, N only through eps (the same number as Polach's
-    epsilon), so one table computed by FASTSIM itself holds for every load and creepage.
-    """
-    from .contact.fastsim import fastsim
-
-    eps = np.linspace(0.0, eps_max, n)
-    F = np.empty(n)
-    for i, e in enumerate(eps):
-        xi = e * 4.0 * mu * cp.N0 / (math.pi * cp.G * cp.a0 * cp.b0 * cp.C11)
-        fx, _, _ = fastsim(cp.a0, cp.b0, cp.N0, xi, 0.0, 0.0, mu, cp.G, cp.C11, cp.C22, cp.C23, nx, ny, elliptic)
-        F[i] = -fx / (mu * cp.N0)
-    return F
 
 
 @dataclass
@@ -201,19 +147,35 @@ class Simulation:
     """One run of the vehicle-track model for a :class:`~trackdamage.config.RunConfig`.
 
     Construction validates everything and builds the model (raises InputError before any integration, e.g. for a
-    time step that cannot resolve the contact); :meth:`run` integrates.
+    time step that cannot resolve the contact); :meth:`run` integrates and post-processes.
+
+    Parameters
+    ----------
+    config : RunConfig
+        The run.
+    creep_mode : str
+        "table" (default) or "direct": the vertical variant's creep law through FASTSIM's self-similar table or
+        FASTSIM at every call.
+    model : str, optional
+        Model variant (:func:`trackdamage.solver.variants.variant_names`); default ``config.model``.
+    max_steps, max_memory_gb : float, optional
+        Preflight limits (:mod:`trackdamage.preflight`).
+    layout : TrackLayout, optional
+        The track layout (:mod:`trackdamage.track.layout`); default the straight track with the run's irregularity.
     """
 
     def __init__(self, config: RunConfig, creep_mode: str = "table", model: str | None = None,
-                 max_steps: float | None = None, max_memory_gb: float | None = None):
+                 max_steps: float | None = None, max_memory_gb: float | None = None,
+                 layout: TrackLayout | None = None):
         from .preflight import check_run
 
         if not isinstance(config, RunConfig):
             raise InputError(f"config must be a RunConfig, got {type(config).__name__}")
         if model is None:  # the run's own choice (RunConfig.model) unless overridden here
             model = config.model
-        if model not in MODELS:
-            raise InputError(f"model must be one of {', '.join(MODELS)}, got {model!r}")
+        if model not in variant_names():
+            raise InputError(f"model must be one of {', '.join(variant_names())}, got {model!r}")
+        self.variant = get_variant(model)
         # preflight (trackdamage.preflight): steps and the histories' memory against their limits, before anything
         # proportional to the distance (irregularity, histories) is allocated
         self.estimate = check_run(config if model == config.model else config.updated(model=model), max_steps,
@@ -221,6 +183,7 @@ class Simulation:
         self.model_name = model
         if creep_mode not in ("table", "direct"):
             raise InputError(f"creep_mode must be 'table' or 'direct', got {creep_mode!r}")
+        self.creep_mode = creep_mode
         self.config = cfg = config
         self.vehicle = pv = load_vehicle(cfg.vehicle)
         self.track = pt = load_track(cfg.track)
@@ -239,50 +202,40 @@ class Simulation:
         if eval_len < 2 * math.pi * R0:
             raise InputError(f"distance {cfg.distance_m:g} m leaves {eval_len:.3g} m after the settling distance "
                              f"({self.settling:g} m): need at least one wheel revolution ({2 * math.pi * R0:.3g} m)")
-
-        if model == "full":
-            self._build_full()
-            return
-
-        # --- bodies, elements, wheels
-        bodies, elements, wdefs = build_bobo(pv)
-        xw = [w.x for w in wdefs[::2]]
-        tb, te, rails = build_moving_track(pt, xw)
-        x_lead = max(xw)
-        wheels = [(w.name, w.wheelset, w.y, rails[w.name], x_lead - w.x) for w in wdefs]
-        torques = _drive_torques(pv, cfg.axle_torque_kNm)
-        self.model = model = build_model(bodies + tb, elements + te, wheels, GRAVITY, torques)
-        self.wheel_index = model.wheel_names.index(cfg.wheel)
-
-        # --- contact
-        cp = self._nominal_contact_and_dt_check()
-        c = pt["contact"]
-        mu = c["friction_coefficient"]
-        P = model.P
-        P[K.P_V] = V
-        P[K.P_R0] = R0
-        P[K.P_CH] = cp.C_H
-        P[K.P_CC] = c["contact_damping"]
-        P[K.P_A0], P[K.P_B0], P[K.P_N0], P[K.P_G] = cp.a0, cp.b0, cp.N0, cp.G
-        P[K.P_C11], P[K.P_C22], P[K.P_C23], P[K.P_MU] = cp.C11, cp.C22, cp.C23, mu
-        P[K.P_DMAX] = MAX_PENETRATION
-        IP = model.IP
-        IP[K.I_NX], IP[K.I_NY] = c["fastsim_nx"], c["fastsim_ny"]
-        IP[K.I_ELLIPTIC] = 1 if c["elliptic_bound"] else 0
-        if creep_mode == "table":
-            IP[K.I_CREEP_MODE] = 1
-            model.ctab = creep_table(cp, mu, c["fastsim_nx"], c["fastsim_ny"], c["elliptic_bound"])
-            IP[K.I_NCTAB] = len(model.ctab)
-            P[K.P_CTAB_DE] = CREEP_TABLE_EPS_MAX / (CREEP_TABLE_POINTS - 1)
-            P[K.P_CTAB_SCALE] = math.pi * cp.G * cp.C11 / (4.0 * mu)
-        else:
-            IP[K.I_CREEP_MODE] = 0
-            IP[K.I_NCTAB] = 2
-
-        self._set_irregularity_and_flat(K, xw, lateral=False)
+        self._assemble()
+        self._place_layout_and_defects(layout)
 
     # ------------------------------------------------------------------------------------------------------------
-    # pieces shared by the two models (each kernel module names its parameter slots alike: P_*, I_*, W_*)
+    def _assemble(self) -> None:
+        """Vehicle and track bodies, the model of the variant, the nominal contact (and the dt check), the slots."""
+        cfg, pv, pt, R0, variant = self.config, self.vehicle, self.track, self.wheel_radius, self.variant
+        c = pt["contact"]
+        self.contact_table = tab = None
+        if variant.lateral:
+            from .contact.tables import contact_table
+
+            tab = contact_table(c["wheel_profile"], c["rail_profile"], float(c["inclination"]),
+                                float(pv["wheelset"]["gauge"]), FLANGE_BACK_SPACING, float(R0),
+                                float(c["young_modulus"]), float(c["poisson_ratio"]))
+            self.contact_table = tab
+        bodies, elements, wdefs = build_bobo(pv, lateral=variant.lateral)
+        xw = [w.x for w in wdefs[::2]]
+        self.wheelset_x = xw
+        tb, te, rails = build_moving_track(pt, xw, lateral=variant.lateral,
+                                           rail_crown_y=tab.y_crown if tab is not None else None)
+        x_lead = max(xw)
+        wheels = [WheelSpec(w.name, w.wheelset, rails[w.name], 1.0 if w.y > 0 else -1.0, w.y, x_lead - w.x)
+                  for w in wdefs]
+        torques = _drive_torques(pv, cfg.axle_torque_kNm)
+        self.model = model = build_model(variant, bodies + tb, elements + te, wheels, GRAVITY, torques)
+        self.wheel_index = model.wheel_names.index(cfg.wheel)
+        cp = self._nominal_contact_and_dt_check()
+        self.setup = RunSetup(speed=self.speed, wheel_radius=R0, contact=c, nominal=cp,
+                              max_penetration=MAX_PENETRATION, contact_table=tab,
+                              rail_crown=rail_crown_offset(pt) if variant.lateral else (0.0, 0.0),
+                              creep_mode=self.creep_mode)
+        configure(model, self.setup)
+
     def _nominal_contact_and_dt_check(self) -> ContactParameters:
         """Static wheel load, nominal contact and contact resonance; refuse a dt that cannot resolve the contact."""
         pv, pt, cfg = self.vehicle, self.track, self.config
@@ -299,126 +252,70 @@ class Simulation:
                 f"i.e. dt <= {1e3 / (f_c * MIN_STEPS_PER_CONTACT_PERIOD):.3g} ms)")
         return cp
 
-    def _set_irregularity_and_flat(self, kmod, xw, lateral: bool) -> None:
-        """Irregularity (leading wheelset at s_start, last wheelset 1 m into the track at t = 0) and the wheel flat
-        (wheel-centre trajectory of :class:`trackdamage.defects.WheelFlat`, first impact half a revolution after the
-        settling distance) into the model's tables and parameter slots of kernel module ``kmod``."""
+    def _place_layout_and_defects(self, layout: TrackLayout | None) -> None:
+        """The track layout (leading wheelset at s_start, last wheelset 1 m into the track at t = 0; irregularity
+        faded in over the first half of the settling distance) and the wheel defects (wheel-centre trajectories of
+        :mod:`trackdamage.defects`, active once the settling distance is travelled, the defect's reference point
+        at the bottom half a revolution after that)."""
         from .defects import WheelFlat
-        from .excitation import make_irregularity
 
-        cfg, model, V, R0 = self.config, self.model, self.speed, self.wheel_radius
-        P, IP = model.P, model.IP
+        cfg, V, R0, xw = self.config, self.speed, self.wheel_radius, self.wheelset_x
         s_start = (max(xw) - min(xw)) + 1.0
         length = s_start + cfg.distance_m + 2.0
-        irr = make_irregularity(cfg.irregularity, length, seed=cfg.seed, dx_m=IRREGULARITY_DX,
-                                band_m=self.track["run"]["irregularity_band_m"])
-        self.irregularity = irr
-        rows = [irr.vertical_left, irr.vertical_right]
-        if lateral:  # excitation's lateral is positive to the RIGHT; the engine's y is positive to the LEFT
-            rows += [-np.asarray(irr.lateral_left), -np.asarray(irr.lateral_right)]
-        model.irr = np.ascontiguousarray(np.vstack(rows))
-        IP[kmod.I_NIRR] = model.irr.shape[1]
-        P[kmod.P_IRR_S0], P[kmod.P_IRR_DS] = float(irr.s[0]), irr.dx_m
-        P[kmod.P_S_START] = s_start
-        P[kmod.P_RAMP_T] = 0.5 * self.settling / V
+        if layout is None:
+            layout = get_layout("straight")(cfg, length, IRREGULARITY_DX, self.track["run"]["irregularity_band_m"])
+        self.layout = layout
+        self.irregularity = getattr(layout, "track_irregularity", None)
+        tables = layout.tables(length, IRREGULARITY_DX)
+        if tables.curves and not self.variant.lateral:
+            raise InputError(f"the {self.variant.name} model is a tangent-track model: its layout must not curve "
+                             "or cant (use the full model)")
+        self.model.set_layout(tables.s0, tables.ds, tables.rows, s_start, 0.5 * self.settling / V)
 
         L = cfg.flat_length_mm * 1e-3
         self.flat = flat = WheelFlat(L, R0, cfg.flat_shape)
         self.first_impact_distance = self.settling + math.pi * R0
+        defects = {}
         if L > 0:
-            model.flat = np.ascontiguousarray(flat.table_drop)
-            IP[kmod.I_NFLAT] = len(model.flat)
-            P[kmod.P_FLAT_X0] = float(flat.table_rolled[0])
-            P[kmod.P_FLAT_DS] = float(flat.table_rolled[1] - flat.table_rolled[0])
-            P[kmod.P_FLAT_PERIOD] = flat.circumference
-            P[kmod.P_FLAT_PHASE] = -self.first_impact_distance
-            P[kmod.P_FLAT_ON] = self.settling
-            model.WI[self.wheel_index, kmod.W_FLAT] = 1
-        else:
-            IP[kmod.I_NFLAT] = 0
+            defects[self.wheel_index] = _FlatTable(float(flat.table_rolled[0]),
+                                                   float(flat.table_rolled[1] - flat.table_rolled[0]),
+                                                   flat.circumference, flat.table_drop)
+        self.model.set_defects(defects, -self.first_impact_distance, self.settling)
         self.n_steps = int(round(cfg.distance_m / V / self.dt))
 
     # ------------------------------------------------------------------------------------------------------------
     def static_equilibrium(self) -> np.ndarray:
         """Static equilibrium configuration q (m, rad)."""
-        if self.model_name == "full":
-            from .solver import lateral as LM
-
-            return LM.static_equilibrium(self.model)
         return static_equilibrium(self.model)
 
-    def run(self, progress: Callable[[int, int], None] | None = None, kernel=None,
-            perturbation: dict[str, float] | None = None) -> SimulationResult:
-        """Integrate the run and evaluate it; ``progress(done_steps, total_steps)`` between chunks.
-        ``kernel``: the compiled kernel (default) or its pure-Python twin (:mod:`trackdamage.solver.reference`).
-        ``perturbation`` (full model): initial displacements added to the static equilibrium, by DOF label
-        (``"wheelset1.y": 0.003``), e.g. for stability (hunting) studies."""
-        if self.model_name == "full":
-            return self._run_full(progress, kernel, perturbation)
-        if perturbation:
-            raise InputError("perturbation is only supported by the full model")
-        kernel = K if kernel is None else kernel
-        t0 = time.perf_counter()
-        q0 = self.static_equilibrium()
-        self.q_static = q0.copy()
-        v0 = np.zeros_like(q0)
-        h = integrate(self.model, q0, v0, self.n_steps, self.dt, self.config.output_every, progress, kernel=kernel)
-        wall = time.perf_counter() - t0
-        summary = self._summary(h, wall)
-        return SimulationResult(self._dataset(h, summary), summary, h)
-
-    # ------------------------------------------------------------------------------------------------------------
-    # engine II (model="full")
-    def _build_full(self) -> None:
-        """Build the lateral model (engine II): bodies, elements, contact tables, irregularity, flat."""
-        from .contact.tables import contact_table
-        from .solver import kernel_lateral as KL
-        from .solver.lateral import build_lateral_model
-
-        cfg, pv, pt, V, R0 = self.config, self.vehicle, self.track, self.speed, self.wheel_radius
-        c = pt["contact"]
-        tab = contact_table(c["wheel_profile"], c["rail_profile"], float(c["inclination"]),
-                            float(pv["wheelset"]["gauge"]), FLANGE_BACK_SPACING, float(R0), float(c["young_modulus"]),
-                            float(c["poisson_ratio"]))
-        bodies, elements, wdefs = build_bobo(pv, lateral=True)
-        xw = [w.x for w in wdefs[::2]]
-        tb, te, rails = build_moving_track(pt, xw, lateral=True, rail_crown_y=tab.y_crown)
-        x_lead = max(xw)
-        wheels = [(w.name, w.wheelset, 1.0 if w.y > 0 else -1.0, rails[w.name], x_lead - w.x) for w in wdefs]
-        torques = _drive_torques(pv, cfg.axle_torque_kNm)
-        self.model = model = build_lateral_model(bodies + tb, elements + te, wheels, GRAVITY, torques)
-        self.wheel_index = model.wheel_names.index(cfg.wheel)
-        cp = self._nominal_contact_and_dt_check()
-        self.contact_table = tab
-        model.set_contact_table(tab)
-        model.set_rail_geometry(*rail_crown_offset(pt))
-        P, IP = model.P, model.IP
-        P[KL.P_V], P[KL.P_R0], P[KL.P_CC] = V, R0, c["contact_damping"]
-        P[KL.P_G], P[KL.P_MU] = cp.G, c["friction_coefficient"]
-        P[KL.P_DMAX] = MAX_PENETRATION
-        IP[KL.I_NX], IP[KL.I_NY] = c["full_fastsim_nx"], c["full_fastsim_ny"]
-        IP[KL.I_ELLIPTIC] = 1 if c["elliptic_bound"] else 0
-        IP[KL.I_CREEP_ON] = 1
-        IP[KL.I_CREEP_HOLD] = {"every_stage": 0, "once_per_step": 1, "shared_midpoint": 2}[c["full_creep_update"]]
-        self._set_irregularity_and_flat(KL, xw, lateral=True)
-
     def initial_velocity(self, q0: np.ndarray) -> np.ndarray:
-        """Initial velocities of the full model: at rest but for the wheelset spin that rolls the centred tread
-        radius r(0) without creep (spin DOF = rotation beyond V/R0, so its rate is V/r(0) - V/R0)."""
-        from .contact.tables import RADIUS
-        from .solver import kernel_lateral as KL
-
+        """Initial rates: at rest in the moving frame but for the wheelset spin that rolls the centred tread radius
+        r(0) without creep (spin DOF = rotation beyond V/R0, so its rate is V/r(0) - V/R0); r(0) = R0 without a
+        contact table."""
         v0 = np.zeros_like(q0)
+        if self.contact_table is None:
+            return v0
+        from .contact.tables import RADIUS
+
         r_c = self.contact_table.at(0, RADIUS, 0.0)
-        for w in range(len(self.model.wheel_names)):
-            v0[self.model.WI[w, KL.W_SPIN]] = self.speed / r_c - self.speed / self.wheel_radius
+        for w in range(len(self.model.wheels)):
+            v0[self.model.wheel_int(w, "SPIN")] = self.speed / r_c - self.speed / self.wheel_radius
         return v0
 
-    def _run_full(self, progress, kernel, perturbation=None) -> SimulationResult:
-        from .solver import kernel_lateral as KL
-        from .solver.lateral import integrate as integrate_lateral
+    def run(self, progress: Callable[[int, int], None] | None = None, pure_python: bool = False,
+            perturbation: dict[str, float] | None = None) -> SimulationResult:
+        """Integrate the run and evaluate it.
 
-        kernel = KL if kernel is None else kernel
+        Parameters
+        ----------
+        progress : callable, optional
+            ``progress(done_steps, total_steps)`` between chunks.
+        pure_python : bool
+            Run the pure-Python twins of the kernel and the stepper (:mod:`trackdamage.solver.reference`).
+        perturbation : dict, optional
+            Initial displacements (m, rad) added to the static equilibrium, by DOF label (``"wheelset1.y": 0.003``),
+            e.g. for stability (hunting) studies.
+        """
         t0 = time.perf_counter()
         q0 = self.static_equilibrium()
         self.q_static = q0.copy()
@@ -427,11 +324,14 @@ class Simulation:
             if name not in labels:
                 raise InputError(f"unknown DOF {name!r} in perturbation (e.g. 'wheelset1.y')")
             q0[labels.index(name)] += float(val)
-        h = integrate_lateral(self.model, q0, self.initial_velocity(q0), self.n_steps, self.dt,
-                              self.config.output_every, progress, kernel=kernel)
+        h = integrate(self.model, q0, self.initial_velocity(q0), self.n_steps, self.dt, self.config.output_every,
+                      progress, pure_python=pure_python)
         wall = time.perf_counter() - t0
-        summary = self._summary_full(h, wall)
-        return SimulationResult(self._dataset_full(h, summary), summary, h)
+        if self.variant.lateral:
+            summary = self._summary_full(h, wall)
+            return SimulationResult(self._dataset_full(h, summary), summary, h)
+        summary = self._summary(h, wall)
+        return SimulationResult(self._dataset(h, summary), summary, h)
 
     def _summary_full(self, h, wall: float) -> dict:
         from .damage.peaks import rotation_period
@@ -525,8 +425,8 @@ class Simulation:
 
     def _gauge_change(self, q: np.ndarray) -> np.ndarray:
         """Loaded-gauge change (m, + = wider) at the EN 13848-1 gauge point of every wheelset over the rows of
-        ``q`` (:func:`trackdamage.solver.lateral.dynamic_gauge_change`): shape (rows, wheelsets)."""
-        from .solver.lateral import dynamic_gauge_change
+        ``q`` (:func:`trackdamage.solver.variants.full_diagnostics.dynamic_gauge_change`): shape (rows, wheelsets)."""
+        from .solver.variants.full_diagnostics import dynamic_gauge_change
 
         return np.stack([dynamic_gauge_change(self.model, q, w) for w in range(0, len(self.model.wheel_names), 2)],
                         axis=1)
@@ -587,28 +487,25 @@ class Simulation:
     def _dataset_full(self, h, summary: dict):
         import xarray as xr
 
-        from .solver import kernel_lateral as KL
-
         units, coords = self._dataset_coords(h)
-        W = h.w
 
         def var(col, units_, name):
-            return (("time", "wheel"), W[:, :, col], {"units": units_, "long_name": name})
+            return (("time", "wheel"), h.output(col), {"units": units_, "long_name": name})
 
         data = {
-            "vertical_force": var(KL.O_Q, "N", "vertical wheel-rail force Q (both contact zones)"),
-            "normal_force": var(KL.O_N, "N", "wheel-rail normal force (sum of the contact zones)"),
-            "lateral_force": var(KL.O_Y, "N", "lateral wheel force on the rail Y, + toward the field side"),
-            "flange_normal_force": var(KL.O_NFL, "N", "normal force of the flange-zone contact"),
-            "creep_force_x": var(KL.O_FX, "N", "longitudinal creep force on the wheel"),
-            "creep_force_y": var(KL.O_FY, "N", "lateral creep force on the wheel (contact plane, + to the left)"),
-            "creepage_x": var(KL.O_XI, "1", "longitudinal creepage (tread contact)"),
-            "creepage_y": var(KL.O_ETA, "1", "lateral creepage (tread contact, contact plane, + to the left)"),
-            "spin": var(KL.O_PHI, "1/m", "spin creepage (tread contact)"),
-            "tgamma": var(KL.O_TG, "J/m", "wear number |Fx xi + Fy eta + Mz phi| (Eq. 5), summed over contacts"),
-            "tgamma_without_spin": var(KL.O_TGNS, "J/m", "wear number without the spin term"),
-            "penetration": var(KL.O_DELTA, "m", "tread vertical approach (> 0 in contact)"),
-            "lateral_shift": var(KL.O_S, "m", "wheel lateral shift relative to its rail, + toward the field side"),
+            "vertical_force": var("Q", "N", "vertical wheel-rail force Q (both contact zones)"),
+            "normal_force": var("N", "N", "wheel-rail normal force (sum of the contact zones)"),
+            "lateral_force": var("Y", "N", "lateral wheel force on the rail Y, + toward the field side"),
+            "flange_normal_force": var("N_flange", "N", "normal force of the flange-zone contact"),
+            "creep_force_x": var("Fx", "N", "longitudinal creep force on the wheel"),
+            "creep_force_y": var("Fy", "N", "lateral creep force on the wheel (contact plane, + to the left)"),
+            "creepage_x": var("xi", "1", "longitudinal creepage (tread contact)"),
+            "creepage_y": var("eta", "1", "lateral creepage (tread contact, contact plane, + to the left)"),
+            "spin": var("phi", "1/m", "spin creepage (tread contact)"),
+            "tgamma": var("tgamma", "J/m", "wear number |Fx xi + Fy eta + Mz phi| (Eq. 5), summed over contacts"),
+            "tgamma_without_spin": var("tgamma_nospin", "J/m", "wear number without the spin term"),
+            "penetration": var("delta", "m", "tread vertical approach (> 0 in contact)"),
+            "lateral_shift": var("shift", "m", "wheel lateral shift relative to its rail, + toward the field side"),
             "displacement": (("time", "dof"), h.q - self.q_static[None, :],
                              {"units": "m or rad (see dof_units)",
                               "long_name": "generalised displacement from static equilibrium"}),
@@ -629,8 +526,8 @@ class Simulation:
         w = self.wheel_index
         w_h = self._healthy_wheel_index()
         out: dict = {"model": "vertical"}
-        out.update(self._vertical_summary(t, h.N_full[keep, w], h.N_full[keep, w_h], period, 0.0))
-        out.update(self._wear_rcf_summary(t, h.tg_full[keep, w], None, period))
+        out.update(self._vertical_summary(t, h.recorded("Q")[keep, w], h.recorded("Q")[keep, w_h], period, 0.0))
+        out.update(self._wear_rcf_summary(t, h.recorded("tgamma")[keep, w], None, period))
         out["healthy_wheel"] = self.model.wheel_names[w_h]
         out.update(self._common_summary(h, wall))
         return out
@@ -639,14 +536,14 @@ class Simulation:
         import xarray as xr
 
         units, coords = self._dataset_coords(h)
-        tg = np.abs(h.Fx * h.xi)
+        tg = h.output("tgamma")
         data = {
-            "normal_force": (("time", "wheel"), h.N, {"units": "N", "long_name": "wheel-rail normal force"}),
-            "creep_force_x": (("time", "wheel"), h.Fx,
+            "normal_force": (("time", "wheel"), h.output("Q"), {"units": "N", "long_name": "wheel-rail normal force"}),
+            "creep_force_x": (("time", "wheel"), h.output("Fx"),
                               {"units": "N", "long_name": "longitudinal creep force on the wheel"}),
-            "creepage_x": (("time", "wheel"), h.xi, {"units": "1", "long_name": "longitudinal creepage"}),
+            "creepage_x": (("time", "wheel"), h.output("xi"), {"units": "1", "long_name": "longitudinal creepage"}),
             "tgamma": (("time", "wheel"), tg, {"units": "J/m", "long_name": "wear number |Fx xi| (longitudinal)"}),
-            "penetration": (("time", "wheel"), h.delta,
+            "penetration": (("time", "wheel"), h.output("delta"),
                             {"units": "m", "long_name": "wheel-rail approach (> 0 in contact)"}),
             "displacement": (("time", "dof"), h.q - self.q_static[None, :],
                              {"units": "m or rad (see dof_units)",
@@ -681,3 +578,11 @@ def run_summary(config: RunConfig, model: str | None = None) -> dict:
 
 __all__ = ["ENGINE_VERSION", "Simulation", "SimulationResult", "run_summary", "ContactParameters",
            "contact_resonance_hz", "hertz_tangent_stiffness", "creep_table", "nominal_contact_parameters"]
+
+
+@dataclass(frozen=True)
+class _FlatTable:
+    x0: float
+    ds: float
+    period: float
+    drop: np.ndarray

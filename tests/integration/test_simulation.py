@@ -13,9 +13,7 @@ import xarray as xr
 from trackdamage.config import RunConfig
 from trackdamage.errors import InputError
 from trackdamage.simulation import ENGINE_VERSION, Simulation as _Simulation, run_summary as _run_summary
-from trackdamage.solver import kernel as K
-from trackdamage.solver.engine import integrate
-from trackdamage.solver.reference import pure_python_kernel
+from trackdamage.solver import integrate
 
 # These tests validate engine I, the vertical-longitudinal model (model="vertical"); engine II (the default
 # full model) has its own tests in tests/regression/test_engine2_*.py and tests/unit/test_lateral_*.py.
@@ -33,7 +31,7 @@ def test_static_equilibrium_wheel_loads_and_deflections():
     spring deflections at rest = the load they carry / their stiffness (statics by hand)."""
     sim = Simulation(RunConfig(speed_kmh=60, flat_length_mm=0, irregularity="none", distance_m=SHORT))
     res = sim.run()
-    N = res.histories.N_full
+    N = res.histories.recorded("Q")
     np.testing.assert_allclose(N.mean(axis=0), MASS * G / 8, rtol=1e-4)
     assert N.sum(axis=1).mean() == pytest.approx(MASS * G, rel=1e-4)
     q = sim.q_static
@@ -84,10 +82,10 @@ def test_summary_keys_and_consistency():
 def test_same_seed_same_numbers_other_seed_different():
     cfg = RunConfig(speed_kmh=60, flat_length_mm=10, distance_m=SHORT, seed=7, irregularity="erri-high")
     a, b = Simulation(cfg).run(), Simulation(cfg).run()
-    np.testing.assert_array_equal(a.histories.N_full, b.histories.N_full)
+    np.testing.assert_array_equal(a.histories.recorded("Q"), b.histories.recorded("Q"))
     np.testing.assert_array_equal(a.histories.q, b.histories.q)
     c = Simulation(cfg.updated(seed=8)).run()
-    assert not np.array_equal(a.histories.N_full, c.histories.N_full)
+    assert not np.array_equal(a.histories.recorded("Q"), c.histories.recorded("Q"))
 
 
 @pytest.mark.parametrize(
@@ -115,23 +113,22 @@ def test_compiled_kernel_matches_pure_python_twin(case):
                      creep_mode="direct")
     m = sim.model
     if case == "flat_impact":
-        m.P[K.P_FLAT_ON] = 0.0
-        m.P[K.P_FLAT_PHASE] = -sim.speed * 2.0e-3 - sim.flat.half_width  # impact starts 2 ms into the span
+        m.set(DEF_ON=0.0, DEF_PHASE=-sim.speed * 2.0e-3 - sim.flat.half_width)  # impact starts 2 ms into the span
     else:
-        m.P[K.P_RAMP_T] = 3.0e-3
+        m.set(RAMP_T=3.0e-3)
     q0 = sim.static_equilibrium()
     n = 120  # 6 ms
     h1 = integrate(m, q0, np.zeros_like(q0), n, sim.dt)
-    h2 = integrate(m, q0, np.zeros_like(q0), n, sim.dt, kernel=pure_python_kernel())
+    h2 = integrate(m, q0, np.zeros_like(q0), n, sim.dt, pure_python=True)
     w = sim.wheel_index
     if case == "flat_impact":
-        assert h1.N_full[:, w].max() > 1.5 * sim.static_wheel_load  # the span does contain the impact
+        assert h1.recorded("Q")[:, w].max() > 1.5 * sim.static_wheel_load  # the span does contain the impact
     else:
-        assert np.abs(h1.N_full - h1.N_full[0]).max() > 1e3  # the irregularity does load the wheels
-    scale = np.abs(h1.N_full).max()
-    np.testing.assert_allclose(h2.N_full, h1.N_full, rtol=0, atol=1e-9 * scale)
+        assert np.abs(h1.recorded("Q") - h1.recorded("Q")[0]).max() > 1e3  # the irregularity does load the wheels
+    scale = np.abs(h1.recorded("Q")).max()
+    np.testing.assert_allclose(h2.recorded("Q"), h1.recorded("Q"), rtol=0, atol=1e-9 * scale)
     np.testing.assert_allclose(h2.q, h1.q, rtol=0, atol=1e-12)
-    np.testing.assert_allclose(h2.Fx, h1.Fx, rtol=0, atol=1e-9 * scale)
+    np.testing.assert_allclose(h2.output("Fx"), h1.output("Fx"), rtol=0, atol=1e-9 * scale)
 
 
 @pytest.mark.parametrize("wheel", ["3L", "4R"])
@@ -139,7 +136,7 @@ def test_flat_goes_on_the_named_wheel(wheel):
     """RunConfig.wheel places the flat: the largest force of the run is on that wheel, and its partner is healthy."""
     sim = Simulation(RunConfig(speed_kmh=60, flat_length_mm=30, wheel=wheel, distance_m=SHORT, irregularity="none"))
     res = sim.run()
-    peak = res.histories.N_full.max(axis=0)
+    peak = res.histories.recorded("Q").max(axis=0)
     assert sim.model.wheel_names[int(np.argmax(peak))] == wheel
     assert res.summary["wheel"] == wheel and res.summary["Q_kN"] > 1.5 * res.summary["Q_healthy_kN"]
 

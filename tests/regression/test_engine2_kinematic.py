@@ -21,8 +21,11 @@ import pytest
 from trackdamage.contact.geometry import equivalent_conicity, track_pair
 from trackdamage.contact.hertz import shear_modulus
 from trackdamage.contact.tables import RADIUS, contact_table
-from trackdamage.solver import kernel_lateral as KL
-from trackdamage.solver.lateral import build_lateral_model, set_plain_running, integrate, static_equilibrium
+from trackdamage.solver import build_model, integrate, static_equilibrium
+from trackdamage.solver.variants import WheelSpec, get_variant
+from trackdamage.solver.variants import full as KL
+from trackdamage.solver.variants.full import set_contact_table
+from trackdamage.solver.variants.full_diagnostics import dynamic_gauge_change, set_plain_running
 from trackdamage.solver.system import Body, ForceElement
 
 R0 = 0.625
@@ -39,9 +42,10 @@ def _free_wheelset_model(rail: str, speed: float, axle_load: float = 120e3):
         for ax in ("y", "z"):
             el.append(ForceElement(f"r{ax}{s}", "rail", ax, None, (0.0, sy * 0.75, 0.0), f"rail{s}",
                                    (0.0, sy * 0.75, 0.0), 2.0e9, 2.0e5))
-    model = build_lateral_model(bodies, el, [("L", "ws", 1.0, "railL", 0.0), ("R", "ws", -1.0, "railR", 0.0)])
+    model = build_model(get_variant("full"), bodies, el, [WheelSpec("L", "ws", "railL", 1.0, 0.75, 0.0),
+                                                          WheelSpec("R", "ws", "railR", -1.0, -0.75, 0.0)])
     tab = contact_table("S1002", rail, 1 / 40, 1.435, 1.360, R0)
-    model.set_contact_table(tab)
+    set_contact_table(model, tab)
     set_plain_running(model, speed, R0, 0.35, shear_modulus(2.1e11, 0.28), fastsim_cells=10)
     return model, tab
 
@@ -87,12 +91,12 @@ def test_rigid_roll_of_a_displaced_wheelset_matches_the_contact_geometry():
     roll dependence removed is 0.3-0.8 % off, with its sign flipped 0.6-1.5 %, so 0.2 % separates them (the rigid
     limit below leaves < 0.2 % of elastic effects)."""
     from trackdamage.contact.geometry import contact_point
-    from trackdamage.solver.lateral import static_residual
+    from trackdamage.solver.equilibrium import static_residual
 
     from trackdamage.contact.tables import CH
 
     model, tab = _free_wheelset_model("60E2", 1.0)
-    model.IP[KL.I_CREEP_ON] = 0
+    model.set(CREEP_ON=0)
     # the geometric (rigid) limit: Hertz constant x 1e4 and rails 100x stiffer, so that elastic approaches (which
     # differ between the wheels by ~10 % through C_H) and rail deflections change the angle by < 0.2 %
     model.tab = np.ascontiguousarray(model.tab.copy())

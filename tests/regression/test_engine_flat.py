@@ -35,7 +35,7 @@ def test_impact_period_equals_rotation_period():
     v = 60.0
     sim, res = _run(v, 20.0, rotations=4)
     h = res.histories
-    N = h.N_full[:, sim.wheel_index]
+    N = h.recorded("Q")[:, sim.wheel_index]
     P0 = sim.static_wheel_load
     pk, _ = find_peaks(N, height=P0 + 0.5 * (N.max() - P0), distance=int(0.5 * 2 * math.pi * R / (v / 3.6) / sim.dt))
     assert len(pk) >= 4
@@ -44,7 +44,7 @@ def test_impact_period_equals_rotation_period():
     # the first impact comes half a revolution after the settling distance (documented placement)
     assert h.t_full[pk[0]] * v / 3.6 == pytest.approx(5.0 + math.pi * R, abs=0.05)
     # the other wheel of the wheelset sees no impact
-    other = h.N_full[:, sim.wheel_index - 1]
+    other = h.recorded("Q")[:, sim.wheel_index - 1]
     assert other.max() < P0 + 0.3 * (N.max() - P0)
 
 
@@ -61,7 +61,7 @@ def test_low_speed_force_increment_near_jenkins_p2(v, L):
     sim, res = _run(v, L)
     s = res.summary
     P0 = s["Q_healthy_kN"] * 1e3
-    assert np.min(res.histories.N_full[:, sim.wheel_index]) > 0  # continuous contact
+    assert np.min(res.histories.recorded("Q")[:, sim.wheel_index]) > 0  # continuous contact
     m_u = 0.5 * (3562 + 0.5 * 3068)
     kt = rail_point_stiffness(load_track())
     p2 = jenkins_p2(P0, equivalent_dip_angle(L * 1e-3, R), v / 3.6, m_u, kt, 0.0, 165.0 + 0.5 * 330.0)

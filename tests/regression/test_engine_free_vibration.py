@@ -21,7 +21,7 @@ from scipy.optimize import curve_fit
 from trackdamage.config import RunConfig
 from trackdamage.params import __file__ as params_init
 from trackdamage.simulation import Simulation as _Simulation, hertz_tangent_stiffness
-from trackdamage.solver.engine import integrate
+from trackdamage.solver import integrate
 
 # These tests validate engine I, the vertical-longitudinal model (model="vertical"); engine II (the default
 # full model) has its own tests in tests/regression/test_engine2_*.py and tests/unit/test_lateral_*.py.

@@ -6,7 +6,7 @@ contact whose friction is saturated laterally, i.e. a large angle of attack; lon
 the friction and raises the climbing Y/Q (Marquis & Greif, JRC2011-56064, 2011).
 
 Model: one wheelset (Table A1 mass and inertias, 120 kN axle load) on two rails held by stiff springs, built with
-:func:`trackdamage.solver.lateral.build_lateral_model`; its yaw (the angle of attack) and longitudinal position are
+:func:`trackdamage.solver.model.build_model`; its yaw (the angle of attack) and longitudinal position are
 held by giving those DOFs infinite inertia, the way a bogie frame guides a leading wheelset. A positive yaw heads
 the wheelset toward the left rail, the flanging one.
 """
@@ -23,8 +23,12 @@ from trackdamage.contact.hertz import shear_modulus
 from trackdamage.contact.tables import GAMMA, LIFT, RADIUS, contact_table
 from trackdamage.errors import SimulationError
 from trackdamage.safety import max_flange_angle, nadal_limit
-from trackdamage.solver import kernel_lateral as KL
-from trackdamage.solver.lateral import build_lateral_model, set_plain_running, dynamic_gauge_change, integrate, static_equilibrium
+from trackdamage.solver import build_model, integrate, static_equilibrium
+from trackdamage.solver.variants import WheelSpec, get_variant
+from trackdamage.solver.variants import full as KL
+from trackdamage.solver.variants.full import set_contact_table
+from trackdamage.solver.variants.full_diagnostics import dynamic_gauge_change, set_plain_running
+from trackdamage.solver import stepper
 from trackdamage.solver.system import Body, ForceElement
 
 R0 = 0.625
@@ -48,9 +52,10 @@ def wheelset_on_rails(speed: float, rail_k_y=(2e9, 2e9), rail_c_y=(2e5, 2e5), c_
         box = (0.0, sy * 1.0, R0)
         el.append(ForceElement(f"dz{side}", "primary", "z", None, box, "ws", box, 0.0, c_z))
     el.append(ForceElement("dy", "primary", "y", None, (0.0, 0.0, R0), "ws", (0.0, 0.0, R0), 0.0, c_y))
-    model = build_lateral_model(bodies, el, [("L", "ws", 1.0, "railL", 0.0), ("R", "ws", -1.0, "railR", 0.0)])
+    model = build_model(get_variant("full"), bodies, el, [WheelSpec("L", "ws", "railL", 1.0, 0.75, 0.0),
+                                                          WheelSpec("R", "ws", "railR", -1.0, -0.75, 0.0)])
     tab = contact_table("S1002", "60E2", 1 / 40, 1.435, 1.360, R0)
-    model.set_contact_table(tab)
+    set_contact_table(model, tab)
     set_plain_running(model, speed, R0, MU, shear_modulus(2.1e11, 0.28), fastsim_cells=8)
     labels = model.dofmap.labels()
     model.fgravity[labels.index("ws.z")] -= AXLE_LOAD - M_WS * 9.81
@@ -76,7 +81,7 @@ def _flange_only_state(model, tab, labels, yaw: float, spin_radius: float, speed
 
 def _wheel_outputs(model, q, v):
     wo = np.zeros((2, KL.NOUT))
-    KL.rhs(q, v, 0.0, *model.kernel_args(), np.empty(model.ndof), wo, np.zeros((2, 2, 4)), False)
+    KL.rhs(q, v, 0.0, *model.kernel_args(), np.empty(model.ndof), wo, model.new_hold(), False)
     return wo
 
 
@@ -138,8 +143,10 @@ def dynamic_flange_climb(aoa: float = 0.05, speed: float = 2.0, rate: float = 20
         force = rate * max(0.0, t - 0.7)
         model.fext[iy] = f0[iy] + force
         model.fext[iroll] = f0[iroll] + R0 * force
-        status, n, _ = KL.run_chunk(q, v, t, chunk, dt, 1, 0, *model.kernel_args(), out_q, out_t, out_w, full)
-        assert status == KL.STATUS_OK, "left the table during the ramp"
+        status, n, _ = stepper.run_chunk(KL.rhs, q, v, t, chunk, dt, 1, 0, model.variant.record_columns(),
+                                         KL.O_DELTA, model.get("DMAX"), 0, *model.kernel_args(), out_q, out_t, out_w, full,
+                                         model.new_hold())
+        assert status == stepper.STATUS_OK, "left the table during the ramp"
         t_all.append(out_t[:n].copy())
         yq_all.append(full[:n, 0, 1] / np.maximum(full[:n, 0, 0], 1.0))
         ntr_all.append(out_w[:n, 0, KL.O_N] - out_w[:n, 0, KL.O_NFL])
@@ -217,7 +224,7 @@ def test_dynamic_gauge_from_rail_displacement_and_roll():
     """The gauge change from the rails' DOFs against the exact rigid rotation of each rail's gauge point."""
     from trackdamage.config import RunConfig
     from trackdamage.simulation import Simulation
-    from trackdamage.solver.lateral import GAUGE_POINT_DEPTH
+    from trackdamage.solver.variants.full_diagnostics import GAUGE_POINT_DEPTH
 
     sim = Simulation(RunConfig(speed_kmh=60, flat_length_mm=0, irregularity="none", distance_m=10.0))
     m = sim.model
@@ -227,7 +234,7 @@ def test_dynamic_gauge_from_rail_displacement_and_roll():
     for rail, (y, roll) in moves.items():
         q[labels.index(f"{rail}.y")] = y
         q[labels.index(f"{rail}.roll")] = roll
-    h = m.P[KL.P_RAIL_EZ] - GAUGE_POINT_DEPTH  # gauge point above the rail CoG
+    h = m.get("RAIL_EZ") - GAUGE_POINT_DEPTH  # gauge point above the rail CoG
     widening = 0.0
     for rail, (y, roll) in moves.items():
         outward = 1.0 if rail.endswith("L") else -1.0

@@ -28,8 +28,7 @@ import scipy.linalg
 
 from trackdamage.contact.tables import LEVER, RADIUS
 from trackdamage.params import load_vehicle
-from trackdamage.solver import kernel_lateral as KL
-from trackdamage.solver.lateral import static_equilibrium
+from trackdamage.solver import static_equilibrium
 from trackdamage.solver.modal import ModalModel, eigenmodes, linearise
 from trackdamage.solver.system import stiffness_matrix
 
@@ -133,7 +132,7 @@ def test_the_nonlinear_engine_started_on_an_eigenvector_follows_its_eigenvalue(f
     90 km/h -0.303 against -0.309 1/s linear, 200 km/h +0.026 against +0.030 1/s.)"""
     from scipy.signal import find_peaks
 
-    from trackdamage.solver.lateral import integrate
+    from trackdamage.solver import integrate
 
     lin = full_model.linear_model(speed_kmh)
     A, pos = lin.state_matrix()
@@ -148,7 +147,7 @@ def test_the_nonlinear_engine_started_on_an_eigenvector_follows_its_eigenvalue(f
     q0[pos] += u[:len(pos)].real
     v0 += u[len(pos):].real
     model = full_model.model
-    model.P[KL.P_V] = speed_kmh / 3.6
+    model.set(V=speed_kmh / 3.6)
     dt = full_model.simulation.dt
     h = integrate(model, q0, v0, int(8.0 / dt), dt, out_every=20)
     y = h.q[:, icb] - lin.q0[icb]

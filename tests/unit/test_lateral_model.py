@@ -11,9 +11,9 @@ from trackdamage.config import RunConfig
 from trackdamage.contact.tables import CH, GAMMA
 from trackdamage.errors import InputError
 from trackdamage.simulation import Simulation
-from trackdamage.solver import kernel_lateral as KL
-from trackdamage.solver.lateral import integrate, static_residual
-from trackdamage.solver.reference import pure_python_kernel
+from trackdamage.solver import integrate
+from trackdamage.solver.equilibrium import static_residual
+from trackdamage.solver.variants import full as KL
 from trackdamage.vehicle import vehicle_mass
 
 SHORT = 5.0 + 2 * math.pi * 0.625 + 0.2
@@ -36,13 +36,13 @@ def test_dofs_of_the_full_model(sim):
 def test_static_equilibrium_carries_the_weight_and_balances_the_rails_laterally(sim):
     m = sim.model
     q0 = sim.static_equilibrium()
-    m.IP[KL.I_CREEP_ON] = 0  # at rest (the static state has no rolling)
+    m.set(CREEP_ON=0)  # at rest (the static state has no rolling)
     assert np.max(np.abs(static_residual(m, q0))) < 1e-6 * vehicle_mass(sim.vehicle) * 9.81
     # vertical wheel forces carry the vehicle weight (masses, Table A1)
     wout = np.zeros((len(m.wheel_names), KL.NOUT))
     acc = np.empty(m.ndof)
-    KL.rhs(q0, np.zeros(m.ndof), 0.0, *m.kernel_args(), acc, wout, np.zeros((8, 2, 4)), False)
-    m.IP[KL.I_CREEP_ON] = 1
+    KL.rhs(q0, np.zeros(m.ndof), 0.0, *m.kernel_args(), acc, wout, m.new_hold(), False)
+    m.set(CREEP_ON=1)
     assert wout[:, KL.O_Q].sum() == pytest.approx(vehicle_mass(sim.vehicle) * 9.81, rel=1e-6)
     # each rail is pushed outward by the lateral component of its normal force; the two rails' loads are equal and
     # opposite on the shared sleeper, which stays put, so only the lateral fastener deflects: k_fy e = Y with e the
@@ -66,7 +66,7 @@ def test_static_equilibrium_carries_the_weight_and_balances_the_rails_laterally(
         roll_rail = q0[labels.index(f"{rail}.roll")]
         psi = sig * (q0[labels.index(f"wheelset{name[0]}.roll")] - roll_rail)
         g = sim.contact_table.at(0, GAMMA, s, psi) + sig * roll_rail
-        # plus the Hertz potential's gradient through C_H(s): 2/5 dn^(5/2) dC_H/ds (kernel_lateral docstring)
+        # plus the Hertz potential's gradient through C_H(s): 2/5 dn^(5/2) dC_H/ds (trackdamage.solver.variants.full docstring)
         t = sim.contact_table
         N = wout[w, KL.O_N]
         C = t.at(0, CH, s, psi)
@@ -89,7 +89,7 @@ def test_elastic_contact_is_conservative_its_stiffness_matrix_is_symmetric():
     sim = Simulation(RunConfig(speed_kmh=30, flat_length_mm=0, irregularity="none", distance_m=SHORT))
     m = sim.model
     q0 = sim.static_equilibrium()
-    m.IP[KL.I_CREEP_ON] = 0
+    m.set(CREEP_ON=0)
     labels = m.dofmap.labels()
     names = ["wheelset1.y", "wheelset1.z", "wheelset1.roll", "rail1L.y", "rail1L.z", "rail1L.roll", "rail1R.y",
              "rail1R.z", "rail1R.roll"]
@@ -109,7 +109,7 @@ def test_elastic_contact_is_conservative_its_stiffness_matrix_is_symmetric():
     J = jacobian()
     asym = np.abs(J - J.T) / np.outer(scale, scale)
     worst = np.unravel_index(np.argmax(asym), asym.shape)
-    # 0.9 % measured; without the Hertz potential's C_H-gradient term (kernel_lateral docstring) it is 4.7 %
+    # 0.9 % measured; without the Hertz potential's C_H-gradient term (trackdamage.solver.variants.full docstring) it is 4.7 %
     assert asym.max() < 0.02, (names[worst[0]], names[worst[1]], asym.max())
     # and the contact does couple these DOFs (the check is not vacuous): rail roll with the rail's lateral motion
     i, j = names.index("rail1L.y"), names.index("rail1L.roll")
@@ -121,9 +121,7 @@ def test_compiled_kernel_matches_pure_python_twin():
     and the irregularity fade-in: agreement to round-off."""
     sim = Simulation(RunConfig(speed_kmh=90, flat_length_mm=40, distance_m=SHORT, seed=3, irregularity="erri-high"))
     m = sim.model
-    m.IP[KL.I_NX] = m.IP[KL.I_NY] = 6
-    m.P[KL.P_FLAT_ON] = 0.0
-    m.P[KL.P_FLAT_PHASE] = -0.03  # impact within the first steps
+    m.set(NX=6, NY=6, DEF_ON=0.0, DEF_PHASE=-0.03)  # impact within the first steps
     q0 = sim.static_equilibrium()
     labels = m.dofmap.labels()
     q0[labels.index("wheelset1.y")] += 0.002
@@ -131,7 +129,7 @@ def test_compiled_kernel_matches_pure_python_twin():
     v0 = sim.initial_velocity(q0)
     n = 120
     a = integrate(m, q0, v0, n, sim.dt)
-    b = integrate(m, q0, v0, n, sim.dt, kernel=pure_python_kernel("kernel_lateral"))
+    b = integrate(m, q0, v0, n, sim.dt, pure_python=True)
     assert np.max(a.full[:, :, 0]) > 1.3 * sim.static_wheel_load  # the impact is inside the span
     assert np.allclose(a.full, b.full, rtol=1e-9, atol=1e-6)
     assert np.allclose(a.q, b.q, rtol=1e-9, atol=1e-12)

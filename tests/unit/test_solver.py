@@ -8,16 +8,16 @@ import numpy as np
 import pytest
 
 from trackdamage.errors import SimulationError
-from trackdamage.solver import kernel as K
-from trackdamage.solver.engine import build_model, integrate, static_equilibrium
+from trackdamage.solver import build_model, integrate, static_equilibrium
 from trackdamage.solver.reference import pure_python_kernel
+from trackdamage.solver.variants import WheelSpec, get_variant
 from trackdamage.solver.system import Body, DofMap, ForceElement, pack_elements, stiffness_matrix
 
 
 def _oscillator(m=100.0, k=1.0e6, c=0.0, bump_clear=0.0, bump_k=0.0):
     body = Body("mass", "test", m, (0.0, 0.0, 1.0), ("z",))
     spring = ForceElement("spring", "test", "z", None, (0, 0, 1.0), "mass", (0, 0, 1.0), k, c, bump_clear, bump_k)
-    model = build_model([body], [spring], [], gravity=9.81)
+    model = build_model(get_variant("vertical"), [body], [spring], [], gravity=9.81)
     return model
 
 
@@ -119,25 +119,32 @@ def test_divergence_raises_simulation_error_with_time():
 
 
 def test_pure_python_twin_is_the_same_source():
-    pk = pure_python_kernel()
-    assert pk.PURE is True and K.PURE is False
-    assert pk.NP == K.NP and pk.NI == K.NI
+    """The stepper and the variant kernel run as plain Python give the compiled result to round-off."""
+    from trackdamage.solver import stepper
+    from trackdamage.solver.variants import vertical
+
+    ps, pk = pure_python_kernel("stepper"), pure_python_kernel("vertical")
+    assert ps.PURE is True and pk.PURE is True and stepper.PURE is False and vertical.PURE is False
+    assert pk.NP == vertical.NP and pk.NI == vertical.NI
     model = _oscillator(100.0, 1.0e6, 50.0)
     zs = static_equilibrium(model)[0]
     h1 = integrate(model, np.array([zs + 1e-3]), np.zeros(1), 300, 1e-4)
-    h2 = integrate(model, np.array([zs + 1e-3]), np.zeros(1), 300, 1e-4, kernel=pk)
+    h2 = integrate(model, np.array([zs + 1e-3]), np.zeros(1), 300, 1e-4, pure_python=True)
     np.testing.assert_allclose(h1.q, h2.q, rtol=0, atol=1e-15)
 
 
-def test_wheel_dof_indices_names_the_missing_dof():
+def test_builder_names_the_missing_dof():
+    """The one builder fills each wheel's DOF columns from the variant's declaration; -1 for an optional DOF a body
+    lacks; SimulationError naming a missing required one."""
     from trackdamage.errors import SimulationError
-    from trackdamage.solver.engine import wheel_dof_indices
-    from trackdamage.solver.system import Body, DofMap
 
-    dm = DofMap([Body("ws", "wheelset", 1.0, (0, 0, 0.5), ("z", "roll"), {"roll": 1.0}),
-                 Body("rail", "rail", 1.0, (0, 0.75, 0), ("z",))])
-    wheels = [("1L", "ws", 1.0, "rail", 0.0)]
-    WI = wheel_dof_indices(dm, wheels, ((0, "wheelset", "z", True), (1, "rail", "z", True), (2, "rail", "roll", False)), 4)
-    assert WI.tolist() == [[dm.index("ws", "z"), dm.index("rail", "z"), -1, 0]]
+    ws = Body("ws", "wheelset", 1.0, (0, 0, 0.5), ("x", "y", "z", "roll", "yaw", "spin"),
+              {"roll": 1.0, "yaw": 1.0, "spin": 1.0})
+    rail = Body("rail", "rail", 1.0, (0, 0.75, 0), ("y", "z"))
+    wheel = WheelSpec("1L", "ws", "rail", 1.0, 0.75, 0.0)
+    m = build_model(get_variant("full"), [ws, rail], [], [wheel])
+    assert m.wheel_int(0, "RAILROLL") == -1 and m.wheel_int(0, "RAILZ") == m.dofmap.index("rail", "z")
+    assert m.wheel_float(0, "SIGMA") == 1.0
     with pytest.raises(SimulationError, match="wheel 1L: its wheelset 'ws' lacks the 'spin' DOF"):
-        wheel_dof_indices(dm, wheels, ((0, "wheelset", "spin", True),), 1)
+        build_model(get_variant("full"), [Body("ws", "wheelset", 1.0, (0, 0, 0.5), ("x", "y", "z", "roll", "yaw"),
+                                              {"roll": 1.0, "yaw": 1.0}), rail], [], [wheel])

@@ -8,6 +8,7 @@ constant (:mod:`trackdamage.contact.hertz`), and Kalker's coefficients (:mod:`tr
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -19,7 +20,8 @@ from .geometry import contact_point, track_pair
 from .hertz import hertz_contact, shear_modulus
 from .kalker import kalker_c33, kalker_coefficients
 
-__all__ = ["NominalContact", "nominal_contact", "check_wheel_radius", "check_wheel_load", "check_running_contact",
+__all__ = ["ContactParameters", "contact_resonance_hz", "hertz_tangent_stiffness", "nominal_contact_parameters",
+           "NominalContact", "nominal_contact", "check_wheel_radius", "check_wheel_load", "check_running_contact",
            "WHEEL_RADIUS_RANGE", "MAX_WHEEL_LOAD", "TREAD_ZONES"]
 
 #: nominal wheel radius accepted (m): EN 13715 tread profiles serve wheels of 330 mm up to 1250 mm diameter
@@ -155,3 +157,40 @@ def allowed_gauge_clearance(wheel: str, rail: str, inclination: float, flange_ba
         if lo <= cp.y_wheel <= hi:
             ok.append(float(d))
     return (min(ok), max(ok)) if ok else None
+
+
+@dataclass
+class ContactParameters:
+    """Nominal contact of the S1002 wheel on the 60E2 rail (or the profiles of the track set) at the static load."""
+
+    C_H: float
+    a0: float
+    b0: float
+    N0: float
+    G: float
+    C11: float
+    C22: float
+    C23: float
+    rolling_radius: float
+
+
+def nominal_contact_parameters(track: dict, wheel_radius: float, gauge: float, static_load: float) -> ContactParameters:
+    """C_H, ellipse and Kalker coefficients from :func:`trackdamage.contact.nominal_contact` at ``static_load``."""
+    c = track["contact"]
+    nc = nominal_contact(wheel=c["wheel_profile"], rail=c["rail_profile"], inclination=c["inclination"], gauge=gauge,
+                         wheel_radius=wheel_radius, load=static_load, E=c["young_modulus"], nu=c["poisson_ratio"])
+    return ContactParameters(C_H=float(nc.C_H), a0=float(nc.a), b0=float(nc.b), N0=float(static_load), G=float(nc.G),
+                             C11=float(nc.C11), C22=float(nc.C22), C23=float(nc.C23),
+                             rolling_radius=float(nc.rolling_radius))
+
+
+def hertz_tangent_stiffness(C_H: float, N: float) -> float:
+    """Linearised Hertz stiffness dN/d delta = 1.5 C_H^(2/3) N^(1/3) (N/m) at load N (from N = C_H delta^1.5)."""
+    return 1.5 * C_H ** (2.0 / 3.0) * N ** (1.0 / 3.0)
+
+
+def contact_resonance_hz(k_H: float, m_wheel: float, m_rail: float) -> float:
+    """Wheel-on-rail contact resonance (Hz), wheel and rail masses on the Hertz spring (Knothe & Grassie,
+    Vehicle System Dynamics 22, 1993):
+    f = (1/2pi) sqrt(k_H (1/m_w + 1/m_r))."""
+    return math.sqrt(k_H * (1.0 / m_wheel + 1.0 / m_rail)) / (2.0 * math.pi)

@@ -45,7 +45,8 @@ def kernel_toolkit(pure: bool, kernel_file: str):
 
     from ..contact.fastsim import fastsim
 
-    invalidate_stale_cache(kernel_file, ("contact/fastsim.py", "solver/kernel_common.py"))
+    invalidate_stale_cache(kernel_file, ("contact/fastsim.py", "solver/kernel_common.py", "solver/slots.py",
+                                        "solver/stepper.py"))
     return jit, fastsim, sys.modules[__name__]
 
 
@@ -56,7 +57,7 @@ def invalidate_stale_cache(kernel_file: str, dependencies: tuple[str, ...]) -> N
     import pathlib
 
     here = pathlib.Path(kernel_file).resolve()
-    package = here.parent.parent
+    package = next(p for p in here.parents if p.name == "trackdamage")
     name = here.stem
     cache_dir = here.parent / "__pycache__"
     try:

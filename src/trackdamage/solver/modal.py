@@ -5,16 +5,16 @@ Method
 The model is linearised about its **running equilibrium** at speed V on straight perfect track: the steady state of
 the equations of motion with creep, rolling at constant speed (wheelset spin rates unknowns, spin angles and the
 vehicle's longitudinal position force-free), found by Newton's method from the static equilibrium
-(:func:`trackdamage.solver.lateral.static_equilibrium`). It differs from the static one: the spin creepage of the
+(:func:`trackdamage.solver.equilibrium.static_equilibrium`). It differs from the static one: the spin creepage of the
 coned treads (phi ~ -sigma sin(gamma)/r0) gives every wheel a steady lateral creep force f23 phi (about 2 kN with
 Table A1), which on the soft lateral track support of Table A1 moves the rails by about 1 mm and the contact points
 by a quarter of a millimetre, enough to change the small-amplitude contact geometry and the linear stability
 (measured: the carbody's 1.1 Hz lateral mode at 250 km/h grows at 0.11 1/s about the static point, is nearly neutral
 about the running one, as the non-linear simulation).
 
-About that state the compiled right-hand side (:func:`trackdamage.solver.kernel_lateral.rhs`) is differentiated by
+About that state the compiled right-hand side (:mod:`trackdamage.solver.variants.full`) is differentiated by
 central differences with respect to the positions and the velocities, ``M q'' + C q' + K q = 0`` with K = -dF/dq,
-C = -dF/dq', the creep switched to **Kalker's linear theory** (kernel switch ``I_CREEP_ON = 2``; J.J. Kalker, *On
+C = -dF/dq', the creep switched to **Kalker's linear theory** (kernel switch ``CREEP_ON = 2``; J.J. Kalker, *On
 the rolling contact of two elastic bodies in the presence of dry friction*, thesis, Delft 1967; *Three-dimensional
 elastic bodies in rolling contact*, Kluwer 1990)::
 
@@ -57,7 +57,6 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..validation import positive
-from . import kernel_lateral as KL
 
 __all__ = ["LinearModel", "Mode", "ModalResult", "linearise", "running_equilibrium", "spin_coefficient",
            "eigenmodes", "modal_analysis", "ModalModel", "linear_critical_speed", "body_kind", "KIND"]
@@ -164,18 +163,16 @@ class ModalResult:
 def _forces(model, q, v, creep: int):
     """Generalised forces (N, N m) of the kernel at (q, v), t = 0, with creep law ``creep`` (``I_CREEP_ON``: 0 none,
     1 FASTSIM, 2 Kalker linear), and its per-wheel outputs."""
-    IP = model.IP
-    saved = int(IP[KL.I_CREEP_ON])
-    IP[KL.I_CREEP_ON] = creep
+    saved = model.get("CREEP_ON")
+    model.set(CREEP_ON=creep)
     try:
-        nw = len(model.wheel_names)
         acc = np.empty(model.ndof)
-        wout = np.zeros((nw, KL.NOUT))
-        hold = np.zeros((nw, 2, 4))
-        st = KL.rhs(q, v, 0.0, *model.kernel_args(), acc, wout, hold, False)
+        wout = np.zeros((len(model.wheels), len(model.variant.outputs)))
+        st = model.variant.kernel().rhs(np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float),
+                                        0.0, *model.kernel_args(), acc, wout, model.new_hold(), False)
     finally:
-        IP[KL.I_CREEP_ON] = saved
-    if st != KL.STATUS_OK:
+        model.set(CREEP_ON=saved)
+    if st != 0:
         raise SimulationError("the linearisation point lies outside the contact table")
     return acc / model.minv, wout
 
@@ -196,10 +193,10 @@ def spin_coefficient(model, q0: np.ndarray, table, nu: float) -> float:
     from ..contact.kalker import kalker_c33
 
     _, w0 = _forces(model, q0, np.zeros(model.ndof), 0)
-    irr_roll = model.WI[0, KL.W_RAILROLL]
-    sig = model.WF[0, KL.WF_SIGMA]
-    psi = sig * (q0[model.WI[0, KL.W_ROLL]] - (q0[irr_roll] if irr_roll >= 0 else 0.0))
-    s = w0[0, KL.O_S]
+    irr_roll = model.wheel_int(0, "RAILROLL")
+    sig = model.wheel_float(0, "SIGMA")
+    psi = sig * (q0[model.wheel_int(0, "ROLL")] - (q0[irr_roll] if irr_roll >= 0 else 0.0))
+    s = w0[0, model.variant.outputs.index("S")]
     ratio = table.at(0, T.A1, s, psi) / table.at(0, T.B1, s, psi)
     c33 = kalker_c33(ratio, nu)
     if not math.isfinite(c33):
@@ -212,7 +209,7 @@ def running_equilibrium(model, q0: np.ndarray, v0: np.ndarray, creep: int = 2, t
     """Steady state (q, q') at the model's speed with creep law ``creep``: all accelerations zero, velocities zero
     but the wheelset spin rates (unknowns in place of the force-free spin angles). Damped Newton from (q0, v0) with
     a central-difference Jacobian, least squares for the force-free whole-vehicle longitudinal position."""
-    spin = np.array(sorted({int(i) for i in model.WI[:, KL.W_SPIN]}), dtype=int)
+    spin = np.array(sorted({model.wheel_int(w, "SPIN") for w in range(len(model.wheels))}), dtype=int)
 
     def split(z):
         q = z.copy()
@@ -249,7 +246,7 @@ def running_equilibrium(model, q0: np.ndarray, v0: np.ndarray, creep: int = 2, t
 
 def linearise(model, q0: np.ndarray, speed: float, spin_rate: float = 0.0, c33: float = 0.0,
               creep: bool = True, creep_law: str = "kalker") -> LinearModel:
-    """The linear model (module docstring) of the engine II :class:`~trackdamage.solver.lateral.LateralModel`
+    """The linear model (module docstring) of the engine II :class:`~trackdamage.solver.model.Model`
     ``model`` at ``speed`` (m/s), about its running equilibrium found from the static one ``q0`` with wheelset spin
     rates ``spin_rate`` (rad/s beyond V/R0); ``c33`` Kalker's spin coefficient (:func:`spin_coefficient`).
     ``creep=False``: without creep forces, about ``q0`` (the contact's normal part and the suspension only);
@@ -258,29 +255,28 @@ def linearise(model, q0: np.ndarray, speed: float, spin_rate: float = 0.0, c33: 
         raise InputError(f"creep_law must be 'kalker' or 'fastsim', got {creep_law!r}")
     if not (math.isfinite(speed) and speed > 0.0):
         raise InputError(f"speed must be > 0 m/s, got {speed!r}")
-    saved = (model.P[KL.P_V], model.P[KL.P_C33], model.irr, int(model.IP[KL.I_NFLAT]), model.fext)
-    model.P[KL.P_V] = speed
-    model.P[KL.P_C33] = c33
-    model.irr = np.zeros_like(model.irr)
-    model.IP[KL.I_NFLAT] = 0
+    saved = (model.get("V"), model.get("C33"), model.layout, model.get("DEFECTS_ON"), model.fext)
+    model.set(V=speed, C33=c33, DEFECTS_ON=0)
+    model.layout = np.zeros_like(model.layout)
     model.fext = model.fgravity
     law = CREEP_LAWS[creep_law] if creep else 0
     try:
         q = np.asarray(q0, dtype=float).copy()
         v = np.zeros(model.ndof)
-        v[model.WI[:, KL.W_SPIN]] = spin_rate
+        v[[model.wheel_int(i, "SPIN") for i in range(len(model.wheels))]] = spin_rate
         if creep:
             q, v = running_equilibrium(model, q, v, law)
         _, w = _forces(model, q, v, law)
-        if np.any(w[:, KL.O_NFL] > 0.0):
+        if np.any(w[:, model.variant.outputs.index("NFL")] > 0.0):
             raise InputError("a wheel is in flange contact at the equilibrium: the linear model does not apply")
         K = -_jacobian(lambda x: _forces(model, x, v, law)[0], q, H_Q)
         C = -_jacobian(lambda x: _forces(model, q, x, law)[0], v, H_V)
     finally:
-        model.P[KL.P_V], model.P[KL.P_C33], model.irr, model.IP[KL.I_NFLAT], model.fext = saved
+        model.set(V=saved[0], C33=saved[1], DEFECTS_ON=saved[3])
+        model.layout, model.fext = saved[2], saved[4]
     entries = model.dofmap.entries
     return LinearModel(1.0 / model.minv, K, C, model.dofmap.labels(), [b for b, _ in entries],
-                       [d for _, d in entries], speed, q, v, w[:, KL.O_S].copy())
+                       [d for _, d in entries], speed, q, v, w[:, model.variant.outputs.index("S")].copy())
 
 
 def eigenmodes(lin: LinearModel, max_hz: float = math.inf) -> ModalResult:

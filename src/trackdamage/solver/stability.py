@@ -30,7 +30,6 @@ def lateral_decay(speed_kmh: float, distance_m: float = 120.0, amplitude: float 
     """Decay ratio (module docstring) of a lateral perturbation at ``speed_kmh``; a derailment or a wheel leaving
     the contact table counts as unstable (returns inf)."""
     from ..simulation import Simulation
-    from . import kernel_lateral as KL
 
     if not distance_m > 20.0:
         raise InputError(f"distance_m must exceed 20 m, got {distance_m!r}")
@@ -42,7 +41,7 @@ def lateral_decay(speed_kmh: float, distance_m: float = 120.0, amplitude: float 
         res = sim.run(perturbation={f"{b}.y": amplitude for b in BODIES})
     except SimulationError:
         return float("inf")
-    s = res.histories.w[:, 0, KL.O_S]
+    s = res.histories.output("shift")[:, 0]
     y = s - np.median(s[len(s) // 2:])
     n = len(y)
     second = np.max(np.abs(y[n // 4: n // 2]))

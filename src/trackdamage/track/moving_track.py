@@ -17,7 +17,7 @@ k_fz e^2 are the LUMPED values that the continuous rail presents to a wheel, der
 (lateral fastener k_fy, ballast k_by, the pad's roll stiffness k_fz b^2/12 of a uniform pad under a foot of width b)
 by :func:`trackdamage.track.continuous_rail.lumped_track_support`; a parameter set without ``[continuous_rail]``
 uses the seat values as they are (e = b/(2 sqrt 3)). Rail roll is driven by the contact force's moment about the rail CoG
-(:mod:`trackdamage.solver.kernel_lateral`). Use :func:`rail_crown_offset` for the crown's position relative to the
+(:mod:`trackdamage.solver.variants.full`). Use :func:`rail_crown_offset` for the crown's position relative to the
 CoG.
 
 The vertical point stiffness per rail is ``k_fz k_bz / (k_fz + k_bz)`` (59 MN/m with Table A1), see
@@ -109,7 +109,7 @@ def static_gauge_widening(p: dict, lateral_force: float, vertical_force: float, 
     point 14 mm below the running surface (EN 13848-1), rail lateral and roll motion included."""
     import numpy as np
 
-    from ..solver.lateral import GAUGE_POINT_DEPTH
+    from ..solver.variants.full_diagnostics import GAUGE_POINT_DEPTH
     from ..solver.system import DofMap, pack_elements, stiffness_matrix
 
     bodies, els, _ = build_moving_track(p, [0.0], lateral=True, rail_crown_y=0.5 * gauge)

@@ -1,8 +1,10 @@
-"""Engine II kernel: the compiled right-hand side with lateral dynamics, tabulated contact geometry and full creep.
+"""Model variant ``full`` (engine II): lateral dynamics, tabulated contact geometry and full creep.
 
-Same structure and loading trick as :mod:`trackdamage.solver.kernel` (engine I, kept unchanged for the vertical
-model): every function is ``@njit(cache=True)``; the pure-Python twin (:func:`trackdamage.solver.reference.
-pure_python_kernel` with ``name="kernel_lateral"``) runs this same source without numba. RK4, fixed step.
+Bodies carry their lateral and yaw DOFs too (vehicle and track builders with ``lateral=True``); every wheel has a
+tread and a flange contact zone from the precomputed S1002/60E2 contact tables over the lateral shift and the
+wheel-rail relative roll (:mod:`trackdamage.contact.tables`); longitudinal, lateral and spin creepages and FASTSIM
+(Kalker, Vehicle System Dynamics 11, 1982). d_def is the wheel-centre drop of the wheel's defect
+(:mod:`trackdamage.defects`), as in the vertical variant.
 
 Axes: x forward, y LEFT, z up (:mod:`trackdamage.solver.system`). sigma = +1 for a left wheel, -1 for a right one.
 
@@ -20,7 +22,7 @@ roll_rail)::
     rho     = sigma roll_rail                             roll of the rail (pair frame)
     lever_k, gamma_k, r_k, lift_k, C_H, a1, b1, C11..C23, dy_k, dz_k = table_k(s, psi)
     z_W     = z_ws + sigma y_K roll_ws
-    delta_v = z_K,rail + z_irr - z_W - d_flat + rho s + lift_k(s, psi)   approach along the rail's vertical (> 0 in
+    delta_v = z_K,rail + z_irr - z_W - d_def + rho s + lift_k(s, psi)   approach along the rail's vertical (> 0 in
                                                           contact; rho s: the rail's frame turned by rho)
     delta_n = delta_v cos(gamma_k)                        normal approach (gamma_k in the rail's frame)
     N       = max(0, C_H delta_n^1.5 + c_c d(delta_n)/dt)
@@ -42,9 +44,9 @@ material at the contact point relative to the rail material (ground frame; the r
 flat is not slip; lever arms from the rail's CoG: (e_y + dy_k, e_z + dz_k))::
 
     Omega = V/R0 + spin_rate
-    v_x = V + x_ws' - yaw' sigma lever - Omega r_c                      (r_c = r_k - d_flat)
+    v_x = V + x_ws' - yaw' sigma lever - Omega r_c                      (r_c = r_k - d_def)
     v_y = y_ws' + r_k roll' - Omega r_c yaw - (y_rail' - (e_z + dz_k) roll_rail')
-    v_z = z_ws' + sigma lever roll' - (z_rail' + sigma (e_y + dy_k) roll_rail') - (z_irr' - d_flat')
+    v_z = z_ws' + sigma lever roll' - (z_rail' + sigma (e_y + dy_k) roll_rail') - (z_irr' - d_def')
     xi  = v_x / V ;  eta = (v_y cos g + sigma v_z sin g) / V ;  phi = (-sigma Omega sin(g - sigma roll_ws)
           + yaw' cos g) / V   (spin: the wheel's rotation about the contact normal, its axle rolled by roll_ws)
 
@@ -62,7 +64,8 @@ import math
 
 import numpy as np
 
-from .kernel_common import kernel_toolkit
+from ..kernel_common import kernel_toolkit
+from ..slots import COMMON_FLOATS, COMMON_INTS, COMMON_WHEEL_FLOATS, COMMON_WHEEL_INTS, table
 
 PURE = bool(globals().get("__TRACKDAMAGE_PURE_PYTHON__", False))
 
@@ -72,109 +75,74 @@ jit, fastsim, _common = kernel_toolkit(PURE, __file__)
 element_forces = _common.element_forces
 interp_uniform = _common.interp_uniform
 interp_periodic = _common.interp_periodic
-rk4_update = _common.rk4_update
 grid_cell = _common.grid_cell
 bilinear = _common.bilinear
 hermite_roll = _common.hermite_roll
 
 
-# float parameters
-P_V = 0
-P_R0 = 1
-P_CC = 2
-P_G = 3
-P_MU = 4
-P_IRR_S0 = 5
-P_IRR_DS = 6
-P_FLAT_DS = 7
-P_FLAT_PHASE = 8
-P_DMAX = 9
-P_S_START = 10
-P_FLAT_X0 = 11
-P_FLAT_PERIOD = 12
-P_FLAT_ON = 13
-P_RAMP_T = 14
-P_TAB_S0 = 15
-P_TAB_DS = 16
-P_TAB_PSI0 = 17    # first relative-roll plane of the contact table (rad)
-P_TAB_DPSI = 18    # relative-roll step (rad)
-P_YCROWN = 19      # lateral distance of the rail crowns (wheel reference points W) from the centre
-P_RAIL_EY = 20     # rail crown relative to the rail body's CoG, pair frame: toward the field side (m)
-P_RAIL_EZ = 21     # ... and up (m)
-P_C33 = 22         # Kalker's spin coefficient C33 for I_CREEP_ON = 2 (linear creep)
-NP = 23
-# int parameters
-I_NX = 0
-I_NY = 1
-I_ELLIPTIC = 2
-I_NIRR = 3
-I_NFLAT = 4
-I_NTAB = 5
-I_CREEP_ON = 6     # 0: no creep; 1: FASTSIM; 2: Kalker's linear theory (modal analysis, trackdamage.solver.modal)
-I_CREEP_HOLD = 7   # 0: FASTSIM at every RK stage; 1: at the first stage only, held (scaled by N) over the step;
-                   # 2: the third stage reuses the second's (both at t + dt/2, states O(dt^2) apart: 2nd order kept)
-I_NROLL = 8        # relative-roll planes of the contact table
-NI = 9
-# wheel int columns
-W_Y = 0
-W_Z = 1
-W_ROLL = 2
-W_X = 3
-W_YAW = 4
-W_SPIN = 5
-W_RAILY = 6
-W_RAILZ = 7
-W_SIDE = 8
-W_FLAT = 9
-W_RAILROLL = 10    # roll DOF of the rail (-1: the rail does not roll)
-NWI = 11
-# wheel float columns
-WF_SIGMA = 0
-WF_XOFF = 1
-NWF = 2
-# contact-table fields (trackdamage.contact.tables)
-T_LIFT = 0
-T_GAMMA = 1
-T_RADIUS = 2
-T_LEVER = 3
-T_CH = 4
-T_A1 = 5
-T_B1 = 6
-T_C11 = 7
-T_C22 = 8
-T_C23 = 9
-T_RAIL_DY = 10
-T_RAIL_DZ = 11
-T_DLIFT_DPSI = 12
-# per-wheel output columns (rhs -> wout)
-O_Q = 0        # vertical wheel force (N)
-O_Y = 1        # lateral wheel force on the rail, + toward the field side (N)
-O_TG = 2       # wear number with spin (J/m)
-O_TGNS = 3     # without spin
-O_FX = 4       # longitudinal creep force on the wheel, both zones (N)
-O_FY = 5       # lateral creep force (contact frame), both zones (N)
-O_XI = 6       # creepages of the tread zone
-O_ETA = 7
-O_PHI = 8
-O_DELTA = 9    # tread vertical approach (m)
-O_S = 10       # lateral shift relative to the rail toward the field side (m)
-O_NFL = 11     # normal force of the flange zone (N)
-O_N = 12       # normal force, both zones (N)
-NOUT = 13
+FLOATS = COMMON_FLOATS.extended(*table("P", "NP",
+    ("TAB_S0", "m", "first lateral shift of the contact table"),
+    ("TAB_DS", "m", "lateral-shift step of the contact table"),
+    ("TAB_PSI0", "rad", "first relative-roll plane of the contact table"),
+    ("TAB_DPSI", "rad", "relative-roll step of the contact table"),
+    ("YCROWN", "m", "lateral distance of the rail crowns (wheel reference points W) from the centre"),
+    ("RAIL_EY", "m", "rail crown relative to the rail body's CoG, pair frame: toward the field side"),
+    ("RAIL_EZ", "m", "rail crown relative to the rail body's CoG: up"),
+    ("C33", "1", "Kalker's spin coefficient C33 for CREEP_ON = 2 (linear creep)"),
+).slots)
+INTS = COMMON_INTS.extended(*table("I", "NI",
+    ("NTAB", "-", "lateral-shift points of the contact table"),
+    ("NROLL", "-", "relative-roll planes of the contact table"),
+    ("CREEP_HOLD", "-", "creep update between RK stages (trackdamage.solver.stepper): 0 every stage, 1 once per "
+                        "step, 2 the two midpoint stages share one call"),
+).slots)
+WHEEL_INTS = COMMON_WHEEL_INTS.extended(*table("W", "NWI",
+    ("Y", "-", "wheelset lateral DOF"),
+    ("YAW", "-", "wheelset yaw DOF"),
+    ("RAILY", "-", "lateral DOF of the wheel's rail body"),
+    ("RAILROLL", "-", "roll DOF of the wheel's rail body (-1: the rail does not roll)"),
+).slots)
+WHEEL_FLOATS = COMMON_WHEEL_FLOATS.extended(*table("WF", "NWF",
+    ("SIGMA", "1", "+1 for a left wheel, -1 for a right one"),
+).slots)
+#: contact-table fields (trackdamage.contact.tables)
+TABLE_FIELDS = table(
+    "T", "NT",
+    ("LIFT", "m", "lift of the wheel over the rail at the contact"), ("GAMMA", "rad", "contact angle"),
+    ("RADIUS", "m", "rolling radius"), ("LEVER", "m", "lateral lever of the contact point from the wheelset centre"),
+    ("CH", "N/m^1.5", "Hertz constant"), ("A1", "m/N^(1/3)", "ellipse semi-axis a per N^(1/3)"),
+    ("B1", "m/N^(1/3)", "ellipse semi-axis b per N^(1/3)"), ("C11", "1", "Kalker C11"), ("C22", "1", "Kalker C22"),
+    ("C23", "1", "Kalker C23"), ("RAIL_DY", "m", "contact point on the rail from its crown, toward the field side"),
+    ("RAIL_DZ", "m", "... and up"), ("DLIFT_DPSI", "m/rad", "roll derivative of the lift"),
+)
+OUTPUTS = table(
+    "O", "NOUT",
+    ("Q", "N", "vertical wheel force (both contact zones)"),
+    ("Y", "N", "lateral wheel force on the rail, + toward the field side"),
+    ("TG", "J/m", "wear number with spin"),
+    ("TGNS", "J/m", "wear number without spin"),
+    ("FX", "N", "longitudinal creep force on the wheel, both zones"),
+    ("FY", "N", "lateral creep force (contact frame), both zones"),
+    ("XI", "1", "longitudinal creepage of the tread zone"),
+    ("ETA", "1", "lateral creepage of the tread zone"),
+    ("PHI", "1/m", "spin creepage of the tread zone"),
+    ("DELTA", "m", "tread vertical approach"),
+    ("S", "m", "lateral shift relative to the rail toward the field side"),
+    ("NFL", "N", "normal force of the flange zone"),
+    ("N", "N", "normal force, both zones"),
+)
+globals().update(FLOATS.constants() | INTS.constants() | WHEEL_INTS.constants() | WHEEL_FLOATS.constants()
+                 | TABLE_FIELDS.constants() | OUTPUTS.constants())
 
 #: a change of C_H by more than this fraction within one table cell is a jump of the contact point between separate
 #: regions of the profiles (one contact per zone), not a smooth variation: no potential gradient is taken across it
 CH_JUMP = 0.1
-
 STATUS_OK = 0
-STATUS_NAN = 1
-STATUS_PENETRATION = 2
 STATUS_RANGE = 3
 
 
-@jit
-def rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb,
-        WI, WF, irr, flat, tab, acc, wout, hold, use_hold):
+def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr, dtab, tab,
+         AI, AF, acc, wout, hold, use_hold):
     """Accelerations ``acc`` (in place) for state (q, v) at time t; per-wheel outputs in ``wout`` (nw, NOUT).
 
     Creep: if ``use_hold`` is False FASTSIM is called and (Fx, Fyc, Mz, N) of every wheel and zone stored in
@@ -191,7 +159,7 @@ def rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr,
     G = P[P_G]
     mu = P[P_MU]
     nirr = IP[I_NIRR]
-    nflat = IP[I_NFLAT]
+    defects_on = IP[I_DEFECTS_ON] != 0
     ntab = IP[I_NTAB]
     nroll = IP[I_NROLL]
     ts0 = P[P_TAB_S0]
@@ -231,9 +199,11 @@ def rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr,
         dflat = 0.0
         dslope = 0.0
         rolled_rate = V + R0 * v[isp]
-        if WI[w, W_FLAT] != 0 and nflat > 1 and V * t >= P[P_FLAT_ON]:
-            rolled = P[P_FLAT_PHASE] + V * t + R0 * q[isp]
-            dflat, dslope = interp_periodic(flat, P[P_FLAT_X0], P[P_FLAT_DS], nflat, P[P_FLAT_PERIOD], rolled)
+        idef = WI[w, W_DEF]
+        if idef >= 0 and defects_on and V * t >= P[P_DEF_ON]:
+            rolled = P[P_DEF_PHASE] + V * t + R0 * q[isp]
+            dflat, dslope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N],
+                                            WF[w, WF_DEF_PERIOD], rolled)
         phr = 0.0
         phr_rate = 0.0
         if irr_roll >= 0:
@@ -404,83 +374,63 @@ def rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr,
     return status
 
 
-@jit
-def run_chunk(q, v, t0, n_steps, dt, out_every, step0, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref,
-              el_clr, el_kb, WI, WF, irr, flat, tab, out_q, out_t, out_w, full_w):
-    """Advance (q, v) in place by ``n_steps`` RK4 steps from t0.
+if PURE:
+    rhs = _rhs
+else:
+    from numba import njit
 
-    Records at the start of every step Q, Y, Tgamma, Tgamma-without-spin of every wheel in ``full_w``
-    (n_steps, nw, 4), and every ``out_every``-th global step the state and all wheel outputs (``out_w``
-    (n, nw, NOUT)). Returns (status, steps done, samples recorded).
-    """
-    ndof = q.shape[0]
-    nw = WI.shape[0]
-    a1 = np.empty(ndof)
-    a2 = np.empty(ndof)
-    a3 = np.empty(ndof)
-    a4 = np.empty(ndof)
-    qs = np.empty(ndof)
-    vs = np.empty(ndof)
-    v2 = np.empty(ndof)
-    v3 = np.empty(ndof)
-    wo = np.zeros((nw, NOUT))
-    wd = np.zeros((nw, NOUT))
-    hold = np.zeros((nw, 2, 4))
-    hold_mode = IP[I_CREEP_HOLD]
-    hh2 = hold_mode == 1
-    hh3 = hold_mode == 1 or hold_mode == 2
-    hh4 = hold_mode == 1
-    h2 = 0.5 * dt
-    nrec = 0
-    dmax = P[P_DMAX]
-    for n in range(n_steps):
-        t = t0 + n * dt
-        st = rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr, flat,
-                 tab, a1, wo, hold, False)
-        if st != STATUS_OK:
-            return st, n, nrec
-        for w in range(nw):
-            full_w[n, w, 0] = wo[w, O_Q]
-            full_w[n, w, 1] = wo[w, O_Y]
-            full_w[n, w, 2] = wo[w, O_TG]
-            full_w[n, w, 3] = wo[w, O_TGNS]
-            if wo[w, O_DELTA] > dmax:
-                return STATUS_PENETRATION, n, nrec
-        if (step0 + n) % out_every == 0:
-            out_t[nrec] = t
-            for i in range(ndof):
-                out_q[nrec, i] = q[i]
-            for w in range(nw):
-                for c in range(NOUT):
-                    out_w[nrec, w, c] = wo[w, c]
-            nrec += 1
-        for i in range(ndof):
-            qs[i] = q[i] + h2 * v[i]
-            v2[i] = v[i] + h2 * a1[i]
-        rhs(qs, v2, t + h2, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr,
-            flat, tab, a2, wd, hold, hh2)
-        for i in range(ndof):
-            qs[i] = q[i] + h2 * v2[i]
-            v3[i] = v[i] + h2 * a2[i]
-        rhs(qs, v3, t + h2, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr,
-            flat, tab, a3, wd, hold, hh3)
-        for i in range(ndof):
-            qs[i] = q[i] + dt * v3[i]
-            vs[i] = v[i] + dt * a3[i]
-        rhs(qs, vs, t + dt, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr,
-            flat, tab, a4, wd, hold, hh4)
-        if rk4_update(q, v, v2, v3, vs, a1, a2, a3, a4, dt):
-            return STATUS_NAN, n + 1, nrec
-    return STATUS_OK, n_steps, nrec
+    from ..stepper import RHS_SIGNATURE
+
+    rhs = njit(RHS_SIGNATURE, cache=True)(_rhs)
 
 
-@jit
-def static_forces(q, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr, flat,
-                  tab, out):
-    """Generalised accelerations at rest (v = 0, t = 0; the caller switches creep off)."""
-    nw = WI.shape[0]
-    v = np.zeros(q.shape[0])
-    wo = np.zeros((nw, NOUT))
-    hold = np.zeros((nw, 2, 4))
-    rhs(q, v, 0.0, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr, flat, tab,
-        out, wo, hold, False)
+# --- the variant's declaration (Python side) -----------------------------------------------------------------------
+#: creep update between the RK stages (track set ``full_creep_update``) -> the stepper's hold mode
+CREEP_UPDATE = {"every_stage": 0, "once_per_step": 1, "shared_midpoint": 2}
+
+
+def set_contact_table(model, table) -> None:
+    """Use a :class:`trackdamage.contact.tables.ContactTable` for every wheel (its data and grid into the slots)."""
+    model.tab = np.ascontiguousarray(table.data)
+    model.set(TAB_S0=table.s0, TAB_DS=table.ds, TAB_PSI0=table.psi0, TAB_DPSI=table.dpsi, YCROWN=table.y_crown,
+              NTAB=table.n, NROLL=table.n_roll)
+
+
+def _init_wheel(model, w: int, wheel) -> None:
+    model.set_wheel(w, SIGMA=1.0 if wheel.side > 0 else -1.0)
+
+
+def _configure(model, setup) -> None:
+    """Contact table, rail crown geometry, FASTSIM's grid (track set ``full_fastsim_nx/ny``) and creep update."""
+    c = setup.contact
+    set_contact_table(model, setup.contact_table)
+    model.set(RAIL_EY=setup.rail_crown[0], RAIL_EZ=setup.rail_crown[1], NX=c["full_fastsim_nx"],
+              NY=c["full_fastsim_ny"], CREEP_ON=1, CREEP_HOLD=CREEP_UPDATE[c["full_creep_update"]])
+
+
+def exit_cause(model, q, v, t, history, dt, pure_python=False) -> str:
+    """Why a wheel left the contact table (:func:`trackdamage.solver.variants.full_diagnostics.table_exit_cause`)."""
+    from .full_diagnostics import table_exit_cause
+
+    return table_exit_cause(model, q, v, t, history, dt, pure_python)
+
+
+def _declaration():
+    from . import ModelVariant
+
+    return ModelVariant(
+        name="full", module=__name__, lateral=True,
+        description="engine II: lateral dynamics, tabulated tread and flange contact, full creep (FASTSIM)",
+        floats=FLOATS, ints=INTS, wheel_ints=WHEEL_INTS, wheel_floats=WHEEL_FLOATS, outputs=OUTPUTS,
+        record=(("Q", "Q"), ("Y", "Y"), ("TG", "tgamma"), ("TGNS", "tgamma_nospin")),
+        output_names=("Q", "Y", "tgamma", "tgamma_nospin", "Fx", "Fy", "xi", "eta", "phi", "delta", "shift",
+                      "N_flange", "N"),
+        wheel_dofs=(("Y", "wheelset", "y", True), ("Z", "wheelset", "z", True), ("ROLL", "wheelset", "roll", True),
+                    ("X", "wheelset", "x", True), ("YAW", "wheelset", "yaw", True),
+                    ("SPIN", "wheelset", "spin", True), ("RAILY", "rail", "y", True), ("RAILZ", "rail", "z", True),
+                    ("RAILROLL", "rail", "roll", False)),
+        layout_rows=("z_left", "z_right", "y_left", "y_right", "curvature", "cant"), hold_zones=2,
+        configure=_configure, init_wheel=_init_wheel)
+
+
+VARIANT = _declaration()

@@ -1,0 +1,150 @@
+"""The one compiled stepper: fixed-step classical Runge-Kutta 4 for every model variant.
+
+Every variant (:mod:`trackdamage.solver.variants`) supplies a compiled right-hand side with the same signature
+(:data:`RHS_SIGNATURE`)::
+
+    status = rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb,
+                 WI, WF, layout, dtab, tab, AI, AF, acc, wout, hold, use_hold)
+
+which writes the accelerations into ``acc`` and its per-wheel outputs into ``wout`` (nw, n_outputs). The stepper is
+passed that function as a first-class function value (numba ``FunctionType``), so it is compiled and cached once for
+all variants. ``layout`` holds the track layout tables along s (irregularities, curvature, cant), ``dtab`` the wheel
+defect tables, ``tab`` the variant's contact or creep tables, ``AI``/``AF`` per-body auxiliary tables; ``hold``
+carries creep forces between the RK stages of one step: ``hold_mode`` 0 none (the creep law at every stage), 1 the
+first stage's forces held over the step (scaled by N), 2 the third stage reuses the second's (both at t + dt/2 with
+states O(dt^2) apart, so 2nd order is kept).
+
+Scheme: classical explicit RK4 on the first-order form (q, v), fixed step. The system is mildly stiff only through
+the Hertz contact and the fasteners (~500 Hz, ~40 steps per period at 0.05 ms), well inside RK4's stability limit
+(omega dt < 2.8); RK4 is 4th-order accurate, self-starting and has no numerical damping parameter (Hairer, Norsett &
+Wanner, *Solving Ordinary Differential Equations I*, 2nd ed., Springer 1993, II.1). The dt-convergence tests check
+its error by halving dt.
+
+Recording: at the start of every step the wheel outputs listed in ``rec_cols`` go into ``full_w`` (n_steps, nw,
+len(rec_cols)); every ``out_every``-th global step the state and all wheel outputs go into ``out_q``/``out_w``. A
+wheel whose output ``delta_col`` (the tread approach) exceeds ``dmax`` stops the run (runaway penetration).
+
+Like the kernels, this module also runs as plain Python (its pure twin, :mod:`trackdamage.solver.reference`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .kernel_common import kernel_toolkit
+
+PURE = bool(globals().get("__TRACKDAMAGE_PURE_PYTHON__", False))
+
+jit, _fastsim, _common = kernel_toolkit(PURE, __file__)
+rk4_update = _common.rk4_update
+
+STATUS_OK = 0
+STATUS_NAN = 1
+STATUS_PENETRATION = 2
+STATUS_RANGE = 3
+
+if PURE:
+    RHS_SIGNATURE = None
+
+    def compiled(signature):
+        return lambda f: f
+else:
+    from numba import njit, types
+
+    _f1 = types.float64[::1]
+    _f2 = types.float64[:, ::1]
+    _i1 = types.int64[::1]
+    _i2 = types.int64[:, ::1]
+    #: the right-hand side every variant compiles to (module docstring)
+    RHS_SIGNATURE = types.int64(_f1, _f1, types.float64, _f1, _i1, _f1, _f1, _i2, _f2, _f1, _f1, _f1, _f1, _f1,
+                                _i2, _f2, _f2, _f2, types.float64[:, :, :, ::1], _i2, _f2, _f1, _f2,
+                                types.float64[:, :, ::1], types.boolean)
+    _RHS = types.FunctionType(RHS_SIGNATURE)
+    _MODEL = (_f1, _i1, _f1, _f1, _i2, _f2, _f1, _f1, _f1, _f1, _f1, _i2, _f2, _f2, _f2, types.float64[:, :, :, ::1],
+              _i2, _f2)
+    _RUN_SIGNATURE = types.UniTuple(types.int64, 3)(
+        _RHS, _f1, _f1, types.float64, types.int64, types.float64, types.int64, types.int64, _i1, types.int64,
+        types.float64, types.int64, *_MODEL, _f2, _f1, types.float64[:, :, ::1], types.float64[:, :, ::1],
+        types.float64[:, :, ::1])
+    _STATIC_SIGNATURE = types.int64(_RHS, _f1, *_MODEL, types.float64[:, :, ::1], _f1, _f2)
+
+    def compiled(signature):
+        return njit(signature, cache=True)
+
+
+@compiled(None if PURE else _RUN_SIGNATURE)
+def run_chunk(rhs, q, v, t0, n_steps, dt, out_every, step0, rec_cols, delta_col, dmax, hold_mode, P, IP, minv, fext,
+              el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF, out_q, out_t,
+              out_w, full_w, hold):
+    """Advance (q, v) in place by ``n_steps`` RK4 steps of ``dt`` from t0 (module docstring for the recording);
+    ``step0`` is the global index of the first step. Returns (status, steps done, samples recorded)."""
+    ndof = q.shape[0]
+    nw = WI.shape[0]
+    nout = out_w.shape[2]
+    nrec_cols = rec_cols.shape[0]
+    a1 = np.empty(ndof)
+    a2 = np.empty(ndof)
+    a3 = np.empty(ndof)
+    a4 = np.empty(ndof)
+    qs = np.empty(ndof)
+    vs = np.empty(ndof)
+    v2 = np.empty(ndof)
+    v3 = np.empty(ndof)
+    wo = np.zeros((nw, nout))
+    wd = np.zeros((nw, nout))
+    hh2 = hold_mode == 1
+    hh3 = hold_mode == 1 or hold_mode == 2
+    hh4 = hold_mode == 1
+    h2 = 0.5 * dt
+    nrec = 0
+    for n in range(n_steps):
+        t = t0 + n * dt
+        st = rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+                 dtab, tab, AI, AF, a1, wo, hold, False)
+        if st != STATUS_OK:
+            return st, n, nrec
+        for w in range(nw):
+            for c in range(nrec_cols):
+                full_w[n, w, c] = wo[w, rec_cols[c]]
+            if wo[w, delta_col] > dmax:
+                return STATUS_PENETRATION, n, nrec
+        if (step0 + n) % out_every == 0:
+            out_t[nrec] = t
+            for i in range(ndof):
+                out_q[nrec, i] = q[i]
+            for w in range(nw):
+                for c in range(nout):
+                    out_w[nrec, w, c] = wo[w, c]
+            nrec += 1
+        for i in range(ndof):
+            qs[i] = q[i] + h2 * v[i]
+            v2[i] = v[i] + h2 * a1[i]
+        rhs(qs, v2, t + h2, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+            dtab, tab, AI, AF, a2, wd, hold, hh2)
+        for i in range(ndof):
+            qs[i] = q[i] + h2 * v2[i]
+            v3[i] = v[i] + h2 * a2[i]
+        rhs(qs, v3, t + h2, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+            dtab, tab, AI, AF, a3, wd, hold, hh3)
+        for i in range(ndof):
+            qs[i] = q[i] + dt * v3[i]
+            vs[i] = v[i] + dt * a3[i]
+        rhs(qs, vs, t + dt, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+            dtab, tab, AI, AF, a4, wd, hold, hh4)
+        if rk4_update(q, v, v2, v3, vs, a1, a2, a3, a4, dt):
+            return STATUS_NAN, n + 1, nrec
+    return STATUS_OK, n_steps, nrec
+
+
+@compiled(None if PURE else _STATIC_SIGNATURE)
+def evaluate(rhs, q, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab,
+             tab, AI, AF, hold, out, wout):
+    """Generalised accelerations ``out`` and wheel outputs ``wout`` at rest (v = 0, t = 0), the forces the static
+    solver balances (the caller switches creep, defects and irregularity off). Returns the rhs status."""
+    v = np.zeros(q.shape[0])
+    return rhs(q, v, 0.0, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+               dtab, tab, AI, AF, out, wout, hold, False)
+
+
+__all__ = ["RHS_SIGNATURE", "STATUS_NAN", "STATUS_OK", "STATUS_PENETRATION", "STATUS_RANGE", "evaluate",
+           "run_chunk"]
