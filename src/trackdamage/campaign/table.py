@@ -10,8 +10,9 @@ of the mean, Student t with N - 1 degrees of freedom) and ``n_replicates``; a ru
 ``q_*_ci95`` by first-order propagation (:func:`add_index_uncertainty`).
 
 Columns of a per-run row: ``run_id, role, status`` then every :class:`~trackdamage.config.RunConfig` field (the inputs; the varied
-ones first), then the run summary's keys as the engine returns them (``Q_kN, Q_static_kN, T_s, T_cf, Tgamma_J_per_m,
-R_cf, wheel, sim_s, wall_s, ...``), then ``R_cf_1e-5_per_axle`` (Table B1's unit) and the indices ``q_TS, q_TCF, q_AW,
+ones first), then the run summary's scalar keys as the engine returns them (``Q_kN, Q_static_kN, T_s, T_cf, Tgamma_J_per_m,
+R_cf, wheel, sim_s, wall_s, ...``; each declared with its unit in :mod:`trackdamage.postprocess.schema`, which gives
+the ``units`` attributes of ``table.nc``), then ``R_cf_1e-5_per_axle`` (Table B1's unit) and the indices ``q_TS, q_TCF, q_AW,
 q_RCF`` (Ye et al. 2021, Eqs. 14, 16, 17, 18) relative to the campaign's baseline run, then ``error``.
 """
 
@@ -273,9 +274,22 @@ def table_to_dataset(table: pd.DataFrame, axes: tuple[str, ...]):
     return ds
 
 
+#: units of the columns that are not summary keys, by the suffix of their name (inputs and derived columns)
+_SUFFIX_UNITS = (("_kmh", "km/h"), ("_mm", "mm"), ("_kN", "kN"), ("_m", "m"), ("_ms", "ms"), ("_s", "s"),
+                 ("_J_per_m", "J/m"))
+
+
 def _units_of(name: str) -> str | None:
-    for suffix, units in (("_kmh", "km/h"), ("_mm", "mm"), ("_kN", "kN"), ("_m", "m"), ("_ms", "ms"), ("_s", "s"),
-                          ("_J_per_m", "J/m"), ("_1e-5_per_axle", "1e-5/axle")):
+    """Unit of a table column: a run-summary key (and its ``_sd``, ``_ci95``, ``_ci95_within`` companions) from
+    :mod:`trackdamage.postprocess.schema`; Table B1's R_cf column in R_cf's unit; else from the name's suffix."""
+    from ..postprocess.schema import column_unit, is_summary_key, unit
+
+    if name == R_CF_TABLE_COLUMN:
+        return unit("R_cf")  # the same unit: r_cf_to_table_factor() is 1
+    found = column_unit(name)
+    if found is not None or is_summary_key(name):
+        return found
+    for suffix, units in _SUFFIX_UNITS:
         if name.endswith(suffix):
             return units
     return None
@@ -393,8 +407,8 @@ def add_index_uncertainty(table: pd.DataFrame, baseline_run_id: str) -> pd.DataF
 
 
 def r_cf_to_table_factor() -> float:
-    """Factor from the engine's ``R_cf`` to Table B1's unit (1e-5 per axle): 1, the engine reports R_cf in 1e-5/axle
-    (:mod:`trackdamage.simulation`, summary keys)."""
+    """Factor from the engine's ``R_cf`` to Table B1's unit (1e-5 per axle): 1, the engine reports R_cf in 1e-5 per
+    axle passage (:mod:`trackdamage.postprocess.schema`)."""
     return 1.0
 
 

@@ -109,25 +109,52 @@ def simulate(
     if as_json:
         typer.echo(json.dumps(s, indent=2, sort_keys=True))
         return
+    for line in summary_lines(s):
+        typer.echo(line)
+
+
+def summary_lines(s: dict) -> list[str]:
+    """The text printout of a run summary; every unit comes from :mod:`trackdamage.postprocess.schema`.
+
+    Parameters
+    ----------
+    s : dict
+        Run summary of either model (:func:`trackdamage.postprocess.summary.summarize`).
+
+    Returns
+    -------
+    list of str
+        One line per quantity group.
+    """
+    from ..postprocess.schema import unit
+
     def pm(key: str, fmt: str = ".3g") -> str:
         ci = s.get(f"{key}_ci95")
         return "" if ci is None else f" +- {ci:{fmt}}"
 
-    typer.echo(f"wheel {s['wheel']}, {s['speed_kmh']:g} km/h, flat {s['flat_length_mm']:g} mm "
-               f"({s['flat_shape']}), irregularity {s['irregularity']}; means per wheel revolution over "
-               f"{s['k_rotations']} revolutions, +- 95 % half-width")
-    typer.echo(f"  Q (Eq. 15)        {s['Q_kN']:10.3f}{pm('Q_kN')} kN   (healthy {s['healthy_wheel']}: "
-               f"{s['Q_healthy_kN']:.3f} kN, static {s['Q_static_kN']:.3f} kN)")
+    def u(key: str) -> str:
+        return f" {unit(key)}" if unit(key) else ""
+
+    lines = [f"wheel {s['wheel']}, {s['speed_kmh']:g}{u('speed_kmh')}, flat {s['flat_length_mm']:g}"
+             f"{u('flat_length_mm')} ({s['flat_shape']}), irregularity {s['irregularity']}; means per wheel "
+             f"revolution over {s['k_rotations']} revolutions, +- 95 % half-width",
+             f"  Q (Eq. 15)        {s['Q_kN']:10.3f}{pm('Q_kN')}{u('Q_kN')}   (healthy {s['healthy_wheel']}: "
+             f"{s['Q_healthy_kN']:.3f}{u('Q_healthy_kN')}, static {s['Q_static_kN']:.3f}{u('Q_static_kN')})"]
     if "Y_kN" in s:
-        typer.echo(f"  Y                 {s['Y_kN']:10.3f}{pm('Y_kN')} kN   (quasi-static Y_qst {s['Y_qst_kN']:.3f} kN)")
-    typer.echo(f"  T_s               {s['T_s']:10.4g}{pm('T_s')}")
-    typer.echo(f"  T_cf              {s['T_cf']:10.4g}{pm('T_cf')}   N^3 per wheel revolution")
-    typer.echo(f"  Tgamma            {s['Tgamma_J_per_m']:10.3f}{pm('Tgamma_J_per_m')} J/m (mean "
-               f"{s['Tgamma_mean_J_per_m']:.3f}{pm('Tgamma_mean_J_per_m')} J/m)")
-    typer.echo(f"  R_cf              {s['R_cf']:10.4g}{pm('R_cf')}   x1e-5 per axle passage, along the rail "
-               f"(worst point per revolution {s['R_cf_peak']:.4g})")
+        lines.append(f"  Y                 {s['Y_kN']:10.3f}{pm('Y_kN')}{u('Y_kN')}   (quasi-static Y_qst "
+                     f"{s['Y_qst_kN']:.3f}{u('Y_qst_kN')})")
+    lines += [f"  T_s               {s['T_s']:10.4g}{pm('T_s')}{u('T_s')}",
+              f"  T_cf              {s['T_cf']:10.4g}{pm('T_cf')}{u('T_cf')}",
+              f"  Tgamma            {s['Tgamma_J_per_m']:10.3f}{pm('Tgamma_J_per_m')}{u('Tgamma_J_per_m')} (mean "
+              f"{s['Tgamma_mean_J_per_m']:.3f}{pm('Tgamma_mean_J_per_m')}{u('Tgamma_mean_J_per_m')})",
+              f"  R_cf              {s['R_cf']:10.4g}{pm('R_cf')}{u('R_cf')}, along the rail "
+              f"(worst point per revolution {s['R_cf_peak']:.4g}{u('R_cf_peak')})"]
     if "sum_Y_2m_kN" in s:
-        typer.echo(f"  running safety    sum Y 2 m {s['sum_Y_2m_kN']:.2f} kN (limit {s['sum_Y_2m_limit_kN']:.1f}), "
-                   f"(Y/Q) 2 m {s['Y_over_Q_2m']:.3f} (limit 0.8, wheel {s['Y_over_Q_2m_wheel']}), dynamic gauge "
-                   f"{s['gauge_widening_dynamic_mm']:+.2f} / {-s['gauge_narrowing_dynamic_mm']:+.2f} mm")
-    typer.echo(f"  simulated {s['sim_s']:.3f} s in {s['wall_s']:.2f} s wall ({s['engine_version']})")
+        lines.append(f"  running safety    sum Y 2 m {s['sum_Y_2m_kN']:.2f}{u('sum_Y_2m_kN')} (limit "
+                     f"{s['sum_Y_2m_limit_kN']:.1f}{u('sum_Y_2m_limit_kN')}), (Y/Q) 2 m {s['Y_over_Q_2m']:.3f} "
+                     f"(limit {s['Y_over_Q_2m_limit']:g}, wheel {s['Y_over_Q_2m_wheel']}), dynamic gauge "
+                     f"{s['gauge_widening_dynamic_mm']:+.2f} / {-s['gauge_narrowing_dynamic_mm']:+.2f}"
+                     f"{u('gauge_widening_dynamic_mm')}")
+    lines.append(f"  simulated {s['sim_s']:.3f}{u('sim_s')} in {s['wall_s']:.2f}{u('wall_s')} wall "
+                 f"({s['engine_version']})")
+    return lines

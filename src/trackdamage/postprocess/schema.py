@@ -79,7 +79,8 @@ def _k(key, unit, description, definition, models=BOTH, ci95=False, kind="float"
 
 
 _REV = "mean over the complete wheel revolutions of the evaluation window of"
-_EN14363 = "EN 14363:2016, 7.6: 20 Hz low-pass (4th-order Butterworth, zero phase), 2 m sliding mean, its maximum"
+_EN14363 = ("EN 14363:2016, 7.6: the largest absolute 2 m sliding mean of the 20 Hz low-passed signal (4th-order "
+            "Butterworth, zero phase)")
 
 #: every summary key, in the engine's order
 SUMMARY_SCHEMA: tuple[SummaryKey, ...] = (
@@ -96,7 +97,7 @@ SUMMARY_SCHEMA: tuple[SummaryKey, ...] = (
        "_ci95 by first-order propagation of Q's (JCGM 100:2008, Eq. 10)", ci95=True),
     _k("T_cf", "N^3 per wheel revolution", "track component fatigue per wheel revolution",
        f"Ye et al. 2021, Eq. 4 (UIC/ORE): {_REV} (A_i^2 + Y_qst^2)^1.5, one load cycle per revolution at its peak A_i "
-       "(N), with the wheel's Y_qst (0 in the vertical model)", ci95=True),
+       "(N), with the wheel's Y_qst (0 in the vertical model); engine-2.1.0 summed over the record", ci95=True),
     _k("k_rotations", "1", "number of complete wheel revolutions evaluated",
        "complete revolutions of period 2 pi R / V in the evaluation window "
        "(trackdamage.damage.peaks.rotation_peaks)", kind="int"),
@@ -118,7 +119,8 @@ SUMMARY_SCHEMA: tuple[SummaryKey, ...] = (
        f"{_REV} the per-revolution mean of Tgamma", ci95=True),
     _k("R_cf", "1e-5 per axle passage", "rail RCF damage per axle passage, averaged along the rail",
        "Burstow damage function (Ye et al. 2021, Fig. 7, after Burstow 2003) of the Tgamma time history, "
-       f"D(t) = D(Tgamma(t)); {_REV} the per-revolution mean of D", ci95=True),
+       f"D(t) = D(Tgamma(t)); {_REV} the per-revolution mean of D (the paper does not state its aggregation; "
+       "engine-2.1.0 summed the per-revolution maxima over the record)", ci95=True),
     _k("R_cf_peak", "1e-5 per axle passage", "RCF damage at the most damaged point of each revolution",
        f"Ye et al. 2021, Fig. 7: {_REV} the per-revolution maximum of D(Tgamma(t))", ci95=True),
     _k("Tgamma_nospin_J_per_m", "J/m", "Tgamma_J_per_m without the spin term",
@@ -389,5 +391,22 @@ def readme_block(text: str) -> str:
     return text[start:end].strip("\n") + "\n"
 
 
+def readme_with_summary_keys(text: str) -> str:
+    """``text`` (README) with the block between the summary-key markers replaced by :func:`summary_keys_markdown`.
+
+    Parameters
+    ----------
+    text : str
+        README contents holding :data:`README_BEGIN` and :data:`README_END`.
+
+    Returns
+    -------
+    str
+    """
+    readme_block(text)  # InputError if the markers are missing
+    start = text.index(README_BEGIN) + len(README_BEGIN)
+    return text[:start] + "\n" + summary_keys_markdown() + text[text.index(README_END, start):]
+
+
 __all__ = ["SummaryKey", "SUMMARY_SCHEMA", "RunSummary", "entry", "unit", "keys_for", "is_summary_key",
-           "column_unit", "summary_keys_markdown", "readme_block", "README_BEGIN", "README_END", "CI95_SUFFIX"]
+           "column_unit", "summary_keys_markdown", "readme_block", "readme_with_summary_keys", "README_BEGIN", "README_END", "CI95_SUFFIX"]
