@@ -113,3 +113,22 @@ def test_dataset_round_trips_through_netcdf_with_its_units(run, tmp_path):
         key = "gauge_widening_mm" if ctx.model == "full" else "T_s"
         assert json.loads(back.attrs[UNITS_ATTRIBUTE])[key] == unit(key) == ("mm" if ctx.model == "full" else "N^1.21")
         assert back.attrs["Q_kN"] == ds.attrs["Q_kN"]
+
+
+def test_histories_and_context_refuse_bad_input(run):
+    import dataclasses
+
+    from trackdamage.errors import InputError
+
+    _, _, h, ctx = run
+    assert h.output("Q").shape == (h.t.size, len(ctx.wheel_names))
+    assert h.recorded("tgamma").shape == (h.t_full.size, len(ctx.wheel_names))
+    with pytest.raises(InputError, match="'bogus'"):
+        h.output("bogus")
+    with pytest.raises(InputError, match="'Fx'"):
+        h.recorded("Fx")  # decimated only, never recorded per step
+    with pytest.raises(InputError, match="'hybrid'"):
+        dataclasses.replace(ctx, model="hybrid")
+    with pytest.raises(InputError, match="gauge_change"):
+        dataclasses.replace(ctx, model="full", gauge_change=None)
+    assert ctx.wheel == ctx.config.wheel and ctx.healthy_wheel != ctx.wheel

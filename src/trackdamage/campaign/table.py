@@ -10,10 +10,11 @@ of the mean, Student t with N - 1 degrees of freedom) and ``n_replicates``; a ru
 ``q_*_ci95`` by first-order propagation (:func:`add_index_uncertainty`).
 
 Columns of a per-run row: ``run_id, role, status`` then every :class:`~trackdamage.config.RunConfig` field (the inputs; the varied
-ones first), then the run summary's scalar keys as the engine returns them (``Q_kN, Q_static_kN, T_s, T_cf, Tgamma_J_per_m,
-R_cf, wheel, sim_s, wall_s, ...``; each declared with its unit in :mod:`trackdamage.postprocess.schema`, which gives
-the ``units`` attributes of ``table.nc``), then ``R_cf_1e-5_per_axle`` (Table B1's unit) and the indices ``q_TS, q_TCF, q_AW,
-q_RCF`` (Ye et al. 2021, Eqs. 14, 16, 17, 18) relative to the campaign's baseline run, then ``error``.
+ones first), then the run summary's scalar keys as the engine returns them (``Q_kN, Q_static_kN, T_s, T_cf,
+Tgamma_J_per_m, R_cf, wheel, sim_s, wall_s, ...``; each declared with its unit in
+:mod:`trackdamage.postprocess.schema`, which gives the ``units`` attributes of ``table.nc``), then
+``R_cf_1e-5_per_axle`` (Table B1's unit) and the indices ``q_TS, q_TCF, q_AW, q_RCF`` (Ye et al. 2021, Eqs. 14, 16,
+17, 18) relative to the campaign's baseline run, then ``error``.
 """
 
 from __future__ import annotations

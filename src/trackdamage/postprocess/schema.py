@@ -409,4 +409,5 @@ def readme_with_summary_keys(text: str) -> str:
 
 
 __all__ = ["SummaryKey", "SUMMARY_SCHEMA", "RunSummary", "entry", "unit", "keys_for", "is_summary_key",
-           "column_unit", "summary_keys_markdown", "readme_block", "readme_with_summary_keys", "README_BEGIN", "README_END", "CI95_SUFFIX"]
+           "column_unit", "summary_keys_markdown", "readme_block", "readme_with_summary_keys", "README_BEGIN",
+           "README_END", "CI95_SUFFIX"]
