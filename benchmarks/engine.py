@@ -136,6 +136,7 @@ def full_model(distance: float) -> None:
     from trackdamage.config import RunConfig
     from trackdamage.simulation import Simulation
     from trackdamage.solver import integrate
+    from trackdamage.postprocess.summary import summarize
     from trackdamage.solver.variants import full as KL
 
     print(f"machine: {platform.platform()}, python {platform.python_version()}, CPUs {os.cpu_count()}, "
@@ -163,7 +164,7 @@ def full_model(distance: float) -> None:
     sim, h, wall = run()
     sim_s = sim.n_steps * sim.dt
     nx = int(sim.model.get("NX"))
-    s = sim._summary_full(h, wall)
+    s = summarize(h, sim.run_context(), wall)
     mode = {0: "every RK stage", 1: "once per step", 2: "midpoint stages shared"}[int(sim.model.get("CREEP_HOLD"))]
     print(f"full model, 40 mm / 90 km/h, {distance:g} m, dt 0.05 ms, FASTSIM {nx}x{nx}, {mode}: "
           f"{sim.n_steps} steps, simulated {sim_s:.3f} s in {wall:.3f} s wall (integration) -> real-time factor "
@@ -173,7 +174,7 @@ def full_model(distance: float) -> None:
                       (f"FASTSIM {nx}x{nx} every stage", dict(hold=0)),
                       (f"FASTSIM {nx}x{nx}, creep held over the step", dict(hold=1))):
         sim2, h2, w2 = run(**kw)
-        s2 = sim2._summary_full(h2, w2)
+        s2 = summarize(h2, sim2.run_context(), w2)
         print(f"  {label:42s}: real-time factor {sim_s / w2:5.2f}x; Q {s2['Q_kN']:.1f} kN, Y {s2['Y_kN']:.2f} kN, "
               f"Y_qst {s2['Y_qst_kN']:.3f} kN, Tgamma {s2['Tgamma_J_per_m']:.3f} J/m")
     _, _, w_nocreep = run(creep=False)

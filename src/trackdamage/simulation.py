@@ -18,53 +18,12 @@ negated when loaded.
 ``Simulation(config).run()`` returns a :class:`SimulationResult` with ``.dataset`` (xarray) and ``.summary``
 (dict). ``run_summary(config)`` is the same as a plain, picklable function for campaign workers.
 
-Run layout. The run starts at static equilibrium on a perfect track at t = 0; the irregularity is faded in over the
-first half of the settling distance (track TOML ``[run] settling_distance``, 5 m by default), the flat becomes active
-once the settling distance is travelled and its first impact (flat middle at the bottom) comes half a wheel
-revolution (pi R) after that. Damage is evaluated on the records from the end of settling to the end of the run
-(``distance_m`` travelled in total), over complete wheel rotations (period 2 pi R/V, k rotations).
-
-Summary values (all on the evaluation window; the chosen wheel is ``config.wheel``; sampled at every time step).
-Every damage value is **intensive**: a mean per wheel revolution (or per metre of rail), so it does not grow with
-the record length; each carries ``<key>_ci95``, the 95 % confidence half-width of that mean from the run's own
-statistics (batch means over revolutions, the batch length from the autocorrelation,
-:mod:`trackdamage.damage.statistics`; NaN when the record holds fewer than 4 batches):
-
-* ``Q_kN``: Eq. 15, the mean over revolutions of the wheel's per-revolution maximum vertical force Q (full model:
-  the vertical component of the total wheel-rail force, both contact zones; vertical model: the normal force).
-* ``Q_healthy_kN``: the same for the other wheel of the same wheelset; ``Q_static_kN``: mean Q of the chosen wheel.
-* ``T_s``: :func:`trackdamage.damage.settlement.simplified_settlement` (Eq. 3) of Q (N) with N = 4 axle passes and
-  the natural logarithm, the reading of Eq. 3 that reproduces Table B1 exactly; ``T_s_ci95`` by first-order
-  propagation of Q's.
-* ``T_cf``: :func:`trackdamage.damage.fatigue.component_fatigue` (Eq. 4) **per wheel revolution**: the mean over
-  revolutions of (A_i^2 + Y_qst^2)^1.5, one load cycle per revolution at its peak A_i, with the wheel's ``Y_qst``
-  (full model; 0 in the vertical model), N^3 per revolution (engine-2.1.0 summed over the record).
-* ``Y_kN`` (full model): mean over revolutions of the per-revolution maximum of |Y|, Y = lateral force of the wheel
-  on its rail (+ toward the field side); ``Y_mean_kN`` its mean; ``Y_qst_kN``: EN 14363 quasi-static value (20 Hz
-  low-pass, 50 % percentile, :mod:`trackdamage.damage.quasistatic`; its ``_ci95`` from the per-revolution medians);
-  ``Y_qst_kN_all`` every wheel's.
-* ``Tgamma_J_per_m``: mean over revolutions of the per-revolution maximum of the wear number (Eq. 15-style), full
-  model Eq. 5 Tgamma = |Fx xi + Fy eta + M phi| summed over the wheel's contact zones (vertical model: |Fx xi|);
-  ``Tgamma_mean_J_per_m`` its mean (energy per metre rolled); ``Tgamma_nospin_...`` (full model) without spin.
-* ``R_cf``: Burstow RCF damage (:func:`trackdamage.damage.rcf.burstow_rcf_damage`, Fig. 7) of the Tgamma time
-  history, D(t) = D(Tgamma(t)), **per axle passage averaged along the rail** (the mean of D over the rail rolled
-  over), in 1e-5 per axle passage; ``R_cf_peak``: the mean over revolutions of the worst point of each revolution
-  (max D within it), the damage at the rail's most damaged point per revolution; ``R_cf_nospin`` (full model):
-  ``R_cf`` from Tgamma without spin. (engine-2.1.0's R_cf summed the per-revolution maxima over the record and grew
-  without bound with its length; the paper does not state its aggregation, docs/paper-pipeline.md.)
-
-Running safety (full model; EN 14363:2016, 7.6, :mod:`trackdamage.safety`). These are maxima over the record,
-extreme values, not means: they can only grow with the record length, which is what a safety check wants.
-
-* ``sum_Y_2m_kN``: the largest track-shift force |Y_L - Y_R| of any wheelset (20 Hz low-pass, 2 m sliding mean),
-  ``sum_Y_2m_limit_kN`` Prud'homme's 10 + P0/3 (P0 the static axle load, kN), ``sum_Y_2m_margin_kN`` the limit
-  minus the value, ``sum_Y_2m_kN_all`` per wheelset;
-* ``Y_over_Q_2m``: the largest 2 m sliding mean of the 20 Hz low-passed Y/Q of any wheel, ``..._limit`` 0.8,
-  ``..._margin``, ``..._wheel``; ``Y_over_Q`` and ``Y_over_Q_peak`` the chosen wheel's (Y/Q)_2m and raw maximum;
-* ``gauge_widening_mm``: the largest loaded gauge minus the nominal gauge of any wheelset at the EN 13848-1 gauge
-  point, 14 mm below the running surface (rail lateral and roll motion; negative if the gauge only narrows), ``gauge_widening_dynamic_mm`` relative to the
-  static equilibrium, ``gauge_narrowing_dynamic_mm`` the largest narrowing relative to it.
-* ``k_rotations``, ``sim_s`` (simulated time), ``wall_s``, ``engine_version``, ``model`` and the inputs.
+Layers (docs/architecture.md): ``Simulation`` loads and checks the input, assembles the vehicle and track bodies,
+asks the model variant (:mod:`trackdamage.solver.variants`) for its model through the one builder
+(:mod:`trackdamage.solver.model`), places the track layout (:mod:`trackdamage.track.layout`) and the wheel defects,
+integrates with the one stepper (:mod:`trackdamage.solver.integrate`) and hands the time histories to the
+post-processing layer (:mod:`trackdamage.postprocess`: the run layout, the evaluation window and every summary key
+are described there and in :mod:`trackdamage.postprocess.schema`).
 """
 
 from __future__ import annotations
@@ -81,6 +40,9 @@ from .contact.nominal import (ContactParameters, contact_resonance_hz, hertz_tan
                               nominal_contact_parameters)
 from .errors import InputError
 from .params import load_track, load_vehicle
+from .postprocess.dataset import to_dataset
+from .postprocess.histories import RunContext, dof_units
+from .postprocess.summary import summarize
 from .solver.equilibrium import static_equilibrium
 from .solver.histories import Histories
 from .solver.integrate import integrate
@@ -327,101 +289,30 @@ class Simulation:
         h = integrate(self.model, q0, self.initial_velocity(q0), self.n_steps, self.dt, self.config.output_every,
                       progress, pure_python=pure_python)
         wall = time.perf_counter() - t0
-        if self.variant.lateral:
-            summary = self._summary_full(h, wall)
-            return SimulationResult(self._dataset_full(h, summary), summary, h)
-        summary = self._summary(h, wall)
-        return SimulationResult(self._dataset(h, summary), summary, h)
+        ctx = self.run_context()
+        summary = summarize(h, ctx, wall)
+        return SimulationResult(to_dataset(h, ctx, summary), summary, h)
 
-    def _summary_full(self, h, wall: float) -> dict:
-        from .damage.peaks import rotation_period
-        from .damage.quasistatic import low_pass, quasi_static_value, sliding_mean_max
-        from .damage.statistics import mean_ci95, rotation_values
-
-        V = self.speed
-        period = rotation_period(self.wheel_radius, V)
-        keep = h.t_full * V >= self.settling - 1e-9
-        t = h.t_full[keep]
-        w = self.wheel_index
-        w_h = self._healthy_wheel_index()
-        Qw = h.full[keep, w, 0]
-        Yw = h.full[keep, w, 1]
-        Y_qst = quasi_static_value(Yw, self.dt)
-        out: dict = {"model": "full"}
-        out.update(self._vertical_summary(t, Qw, h.full[keep, w_h, 0], period, Y_qst))
-        _with_ci(out, "Y_kN", rotation_values(t, np.abs(Yw), period, "max") / 1e3)
-        _with_ci(out, "Y_mean_kN", rotation_values(t, Yw, period, "mean") / 1e3)
-        yq = np.abs(_y_over_q(Yw, Qw))
-        out["Y_over_Q"] = sliding_mean_max(yq, self.dt * V, 2.0, self.dt)
-        out["Y_over_Q_peak"] = float(np.max(yq))
-        out["Y_qst_kN"] = Y_qst / 1e3
-        # half-width of the quasi-static value from the per-revolution medians of the low-passed Y
-        out["Y_qst_kN_ci95"] = mean_ci95(rotation_values(t, low_pass(Yw, self.dt), period, "median") / 1e3)[1]
-        out.update(self._wear_rcf_summary(t, h.full[keep, w, 2], h.full[keep, w, 3], period))
-        out.update(self._safety_summary(h, keep))
-        out.update(self._common_summary(h, wall))
-        out["healthy_wheel"] = self.model.wheel_names[w_h]
-        out["Y_qst_kN_all"] = {nm: quasi_static_value(h.full[keep, i, 1], self.dt) / 1e3
-                               for i, nm in enumerate(self.model.wheel_names)}
-        return out
+    def run_context(self) -> RunContext:
+        """What the post-processing layer needs to know of this run besides its histories (after :meth:`run` has
+        found the static equilibrium)."""
+        cfg, m = self.config, self.model
+        nw = len(m.wheels)
+        torque = self.vehicle["drive"]["torque"] if cfg.axle_torque_kNm is None else cfg.axle_torque_kNm * 1e3
+        return RunContext(
+            model=self.model_name, config=cfg, wheel_names=list(m.wheel_names),
+            wheelsets=[(i, i + 1) for i in range(0, nw, 2)], wheelset_names=[w.wheelset for w in m.wheels[::2]],
+            wheel_index=self.wheel_index, healthy_wheel_index=self._healthy_wheel_index(), dt=self.dt,
+            speed=self.speed, wheel_radius=self.wheel_radius, settling=self.settling,
+            static_wheel_load=self.static_wheel_load, axle_torque=float(torque), n_steps=self.n_steps,
+            q_static=self.q_static, dof_labels=m.dofmap.labels(), dof_units=dof_units(d for _, d in m.dofmap.entries),
+            gauge_change=self._gauge_change if self.variant.lateral else None, engine_version=ENGINE_VERSION,
+            lateral=self.variant.lateral)
 
     def _healthy_wheel_index(self) -> int:
         """The other wheel of the chosen wheel's wheelset."""
         w = self.wheel_index
         return w + 1 if w % 2 == 0 else w - 1
-
-    def _vertical_summary(self, t, Qw, Qh, period, Y_qst: float) -> dict:
-        """Q (Eq. 15), T_s (Eq. 3) and T_cf (Eq. 4 per wheel revolution) with their 95 % half-widths, and the number
-        of complete revolutions ``k_rotations``."""
-        from .damage.fatigue import component_fatigue
-        from .damage.settlement import SETTLEMENT_EXPONENT, simplified_settlement
-        from .damage.statistics import rotation_values
-
-        peaks = rotation_values(t, Qw, period, "max")
-        out: dict = {}
-        _with_ci(out, "Q_kN", peaks / 1e3)
-        _with_ci(out, "Q_healthy_kN", rotation_values(t, Qh, period, "max") / 1e3)
-        _with_ci(out, "Q_static_kN", rotation_values(t, Qw, period, "mean") / 1e3)
-        Q = out["Q_kN"] * 1e3
-        out["T_s"] = float(simplified_settlement(Q, 4, log_base=math.e))
-        # T_s = Q^1.21 ln 4 is smooth in Q: first-order propagation of Q's half-width
-        out["T_s_ci95"] = SETTLEMENT_EXPONENT * out["T_s"] / Q * out["Q_kN_ci95"] * 1e3
-        _with_ci(out, "T_cf", np.array([component_fatigue([a], Y_qst) for a in peaks]))
-        out["k_rotations"] = int(len(peaks))
-        return out
-
-    def _safety_summary(self, h, keep) -> dict:
-        """Running safety on the evaluation window (EN 14363:2016, 7.6; module docstring): per wheelset the track
-        shift force sum Y (20 Hz low-pass, 2 m sliding mean) against Prud'homme's limit 10 + P0/3 kN, per wheel
-        (Y/Q)_2m against 0.8, and the largest loaded-gauge widening."""
-        from .damage.quasistatic import sliding_mean_max
-        from .safety import Y_OVER_Q_LIMIT, prudhomme_limit
-        m, dt, ds = self.model, self.dt, self.dt * self.speed
-        full = h.full[keep]
-        nw = len(m.wheel_names)
-        sum_y = []
-        for i in range(0, nw, 2):  # wheel pairs of a wheelset: (L, R); + toward the field side of each wheel
-            sum_y.append(sliding_mean_max(full[:, i, 1] - full[:, i + 1, 1], ds, 2.0, dt))
-        yq = []
-        for i in range(nw):
-            yq.append(sliding_mean_max(_y_over_q(full[:, i, 1], full[:, i, 0]), ds, 2.0, dt))
-        P0 = 2.0 * self.static_wheel_load
-        sy_lim = prudhomme_limit(P0)
-        gauge = self._gauge_change(h.q[h.t * self.speed >= self.settling - 1e-9])  # the stored (decimated) states
-        g_static = self._gauge_change(self.q_static[None, :])
-        return {
-            "sum_Y_2m_kN": max(sum_y) / 1e3,
-            "sum_Y_2m_limit_kN": sy_lim / 1e3,
-            "sum_Y_2m_margin_kN": (sy_lim - max(sum_y)) / 1e3,
-            "sum_Y_2m_kN_all": {f"wheelset{j + 1}": v / 1e3 for j, v in enumerate(sum_y)},
-            "Y_over_Q_2m": max(yq),
-            "Y_over_Q_2m_limit": Y_OVER_Q_LIMIT,
-            "Y_over_Q_2m_margin": Y_OVER_Q_LIMIT - max(yq),
-            "Y_over_Q_2m_wheel": m.wheel_names[int(np.argmax(yq))],
-            "gauge_widening_mm": float(np.max(gauge)) * 1e3,
-            "gauge_widening_dynamic_mm": float(np.max(gauge - g_static)) * 1e3,
-            "gauge_narrowing_dynamic_mm": float(np.max(g_static - gauge)) * 1e3,
-        }
 
     def _gauge_change(self, q: np.ndarray) -> np.ndarray:
         """Loaded-gauge change (m, + = wider) at the EN 13848-1 gauge point of every wheelset over the rows of
@@ -431,153 +322,11 @@ class Simulation:
         return np.stack([dynamic_gauge_change(self.model, q, w) for w in range(0, len(self.model.wheel_names), 2)],
                         axis=1)
 
-    @staticmethod
-    def _wear_rcf_summary(t, tg, tgns, period) -> dict:
-        """Tgamma and R_cf per wheel revolution with their 95 % half-widths (module docstring); the ``nospin`` keys
-        from ``tgns`` unless it is None (the vertical model has no spin term)."""
-        from .damage.rcf import burstow_rcf_damage
-        from .damage.statistics import rotation_values
-
-        d = np.asarray(burstow_rcf_damage(tg)) / 1e-5
-        out: dict = {}
-        _with_ci(out, "Tgamma_J_per_m", rotation_values(t, tg, period, "max"))
-        _with_ci(out, "Tgamma_mean_J_per_m", rotation_values(t, tg, period, "mean"))
-        _with_ci(out, "R_cf", rotation_values(t, d, period, "mean"))
-        _with_ci(out, "R_cf_peak", rotation_values(t, d, period, "max"))
-        if tgns is not None:
-            dns = np.asarray(burstow_rcf_damage(tgns)) / 1e-5
-            _with_ci(out, "Tgamma_nospin_J_per_m", rotation_values(t, tgns, period, "max"))
-            _with_ci(out, "Tgamma_nospin_mean_J_per_m", rotation_values(t, tgns, period, "mean"))
-            _with_ci(out, "R_cf_nospin", rotation_values(t, dns, period, "mean"))
-        return out
-
-    def _common_summary(self, h, wall: float) -> dict:
-        cfg = self.config
-        return {
-            "wheel": cfg.wheel,
-            "speed_kmh": float(cfg.speed_kmh),
-            "flat_length_mm": float(cfg.flat_length_mm),
-            "flat_shape": cfg.flat_shape,
-            "irregularity": cfg.irregularity,
-            "seed": int(cfg.seed),
-            "dt_ms": float(cfg.dt_ms),
-            "distance_m": float(cfg.distance_m),
-            "settling_m": float(self.settling),
-            "static_wheel_load_kN": self.static_wheel_load / 1e3,
-            "axle_torque_kNm": float(self.vehicle["drive"]["torque"] if cfg.axle_torque_kNm is None
-                                     else cfg.axle_torque_kNm * 1e3) / 1e3,
-            "sim_s": float(self.n_steps * self.dt),
-            "wall_s": float(wall),
-            "engine_version": ENGINE_VERSION,
-        }
-
-    def _dataset_coords(self, h) -> tuple[list[str], dict]:
-        """Units of the body DOFs and the Dataset coordinates (time, distance, wheel, dof) shared by both models."""
-        m = self.model
-        dm = m.dofmap
-        units = ["rad" if d in ("roll", "pitch", "yaw", "spin") else "m" for _, d in dm.entries]
-        coords = {
-            "time": ("time", h.t, {"units": "s", "long_name": "time"}),
-            "distance": ("time", h.t * self.speed, {"units": "m", "long_name": "distance travelled"}),
-            "wheel": ("wheel", m.wheel_names, {"long_name": "wheel: wheelset number (1 leads) and side L/R"}),
-            "dof": ("dof", dm.labels(), {"long_name": "body.DOF (see trackdamage.solver.system)"}),
-        }
-        return units, coords
-
-    def _dataset_full(self, h, summary: dict):
-        import xarray as xr
-
-        units, coords = self._dataset_coords(h)
-
-        def var(col, units_, name):
-            return (("time", "wheel"), h.output(col), {"units": units_, "long_name": name})
-
-        data = {
-            "vertical_force": var("Q", "N", "vertical wheel-rail force Q (both contact zones)"),
-            "normal_force": var("N", "N", "wheel-rail normal force (sum of the contact zones)"),
-            "lateral_force": var("Y", "N", "lateral wheel force on the rail Y, + toward the field side"),
-            "flange_normal_force": var("N_flange", "N", "normal force of the flange-zone contact"),
-            "creep_force_x": var("Fx", "N", "longitudinal creep force on the wheel"),
-            "creep_force_y": var("Fy", "N", "lateral creep force on the wheel (contact plane, + to the left)"),
-            "creepage_x": var("xi", "1", "longitudinal creepage (tread contact)"),
-            "creepage_y": var("eta", "1", "lateral creepage (tread contact, contact plane, + to the left)"),
-            "spin": var("phi", "1/m", "spin creepage (tread contact)"),
-            "tgamma": var("tgamma", "J/m", "wear number |Fx xi + Fy eta + Mz phi| (Eq. 5), summed over contacts"),
-            "tgamma_without_spin": var("tgamma_nospin", "J/m", "wear number without the spin term"),
-            "penetration": var("delta", "m", "tread vertical approach (> 0 in contact)"),
-            "lateral_shift": var("shift", "m", "wheel lateral shift relative to its rail, + toward the field side"),
-            "displacement": (("time", "dof"), h.q - self.q_static[None, :],
-                             {"units": "m or rad (see dof_units)",
-                              "long_name": "generalised displacement from static equilibrium"}),
-            "dof_units": (("dof",), np.array(units)),
-        }
-        attrs = {k: v for k, v in summary.items() if isinstance(v, (int, float, str))}
-        attrs["title"] = "trackdamage engine II run (full model)"
-        return xr.Dataset(data, coords=coords, attrs=attrs)
-
-    # ------------------------------------------------------------------------------------------------------------
-    def _summary(self, h: Histories, wall: float) -> dict:
-        from .damage.peaks import rotation_period
-
-        V = self.speed
-        period = rotation_period(self.wheel_radius, V)
-        keep = h.t_full * V >= self.settling - 1e-9
-        t = h.t_full[keep]
-        w = self.wheel_index
-        w_h = self._healthy_wheel_index()
-        out: dict = {"model": "vertical"}
-        out.update(self._vertical_summary(t, h.recorded("Q")[keep, w], h.recorded("Q")[keep, w_h], period, 0.0))
-        out.update(self._wear_rcf_summary(t, h.recorded("tgamma")[keep, w], None, period))
-        out["healthy_wheel"] = self.model.wheel_names[w_h]
-        out.update(self._common_summary(h, wall))
-        return out
-
-    def _dataset(self, h: Histories, summary: dict):
-        import xarray as xr
-
-        units, coords = self._dataset_coords(h)
-        tg = h.output("tgamma")
-        data = {
-            "normal_force": (("time", "wheel"), h.output("Q"), {"units": "N", "long_name": "wheel-rail normal force"}),
-            "creep_force_x": (("time", "wheel"), h.output("Fx"),
-                              {"units": "N", "long_name": "longitudinal creep force on the wheel"}),
-            "creepage_x": (("time", "wheel"), h.output("xi"), {"units": "1", "long_name": "longitudinal creepage"}),
-            "tgamma": (("time", "wheel"), tg, {"units": "J/m", "long_name": "wear number |Fx xi| (longitudinal)"}),
-            "penetration": (("time", "wheel"), h.output("delta"),
-                            {"units": "m", "long_name": "wheel-rail approach (> 0 in contact)"}),
-            "displacement": (("time", "dof"), h.q - self.q_static[None, :],
-                             {"units": "m or rad (see dof_units)",
-                              "long_name": "generalised displacement from static equilibrium"}),
-            "dof_units": (("dof",), np.array(units)),
-        }
-        attrs = {k: v for k, v in summary.items() if isinstance(v, (int, float, str))}
-        attrs["title"] = "trackdamage engine I run (vertical model)"
-        return xr.Dataset(data, coords=coords, attrs=attrs)
-
-
-def _y_over_q(Y: np.ndarray, Q: np.ndarray) -> np.ndarray:
-    """Y/Q per sample, 0 where the wheel is unloaded (Q <= 1 N)."""
-    return np.where(Q > 1.0, Y / np.maximum(Q, 1.0), 0.0)
-
-
-def _with_ci(out: dict, key: str, per_revolution) -> None:
-    """``out[key]`` = mean of the per-revolution values, ``out[key + "_ci95"]`` its 95 % half-width (batch means,
-    :func:`trackdamage.damage.statistics.mean_ci95`; NaN when the record holds too few batches)."""
-    from .damage.statistics import mean_ci95
-
-    mean, half, _, _ = mean_ci95(np.asarray(per_revolution, dtype=float))
-    out[key] = mean
-    out[f"{key}_ci95"] = half
-
 
 def run_summary(config: RunConfig, model: str | None = None) -> dict:
     """Run one configuration and return its summary dict (deterministic; importable in worker processes).
     ``model``: "full" (engine II) or "vertical" (engine I); default ``config.model``."""
     return Simulation(config, model=model).run().summary
-
-
-__all__ = ["ENGINE_VERSION", "Simulation", "SimulationResult", "run_summary", "ContactParameters",
-           "contact_resonance_hz", "hertz_tangent_stiffness", "creep_table", "nominal_contact_parameters"]
 
 
 @dataclass(frozen=True)
@@ -586,3 +335,7 @@ class _FlatTable:
     ds: float
     period: float
     drop: np.ndarray
+
+
+__all__ = ["ENGINE_VERSION", "Simulation", "SimulationResult", "run_summary", "ContactParameters",
+           "contact_resonance_hz", "hertz_tangent_stiffness", "creep_table", "nominal_contact_parameters"]

@@ -69,9 +69,7 @@ def to_dataset(h: Histories, ctx: RunContext, summary: dict):
     """
     import xarray as xr
 
-    if ctx.model not in LAYOUT:
-        raise InputError(f"model must be one of {', '.join(LAYOUT)}, got {ctx.model!r}")
-    variables, title = LAYOUT[ctx.model]
+    variables, title = LAYOUT[ctx.kind]
     data = {name: (("time", "wheel"), h.output(col), {"units": units, "long_name": long_name})
             for name, (col, units, long_name) in variables.items()}
     data["displacement"] = (("time", "dof"), h.q - ctx.q_static[None, :],

@@ -5,15 +5,13 @@ few wheel quantities recorded at every step), and the caller describes the run i
 :func:`trackdamage.postprocess.summary.summarize` and :func:`trackdamage.postprocess.dataset.to_dataset` read only
 these two.
 
-Wheel output columns (``outputs``, decimated every ``config.output_every`` steps) and the per-step record
-(``record``), by model:
-
-* full model (engine II, :mod:`trackdamage.solver.kernel_lateral`): :data:`FULL_OUTPUTS` and :data:`FULL_RECORD`;
-  Q = vertical component of the total wheel-rail force (both contact zones), Y = lateral force of the wheel on its
-  rail (+ toward the field side, the EN 14363 sign), Fx/Fy creep forces, xi/eta/phi tread creepages, delta tread
-  approach, shift = lateral shift relative to the rail, N_flange/N = flange-zone and total normal force;
-* vertical model (engine I, :mod:`trackdamage.solver.kernel`): :data:`VERTICAL_OUTPUTS` and
-  :data:`VERTICAL_RECORD`; Q = the wheel-rail normal force, tgamma = |Fx xi|.
+The wheel output columns (``outputs``, decimated every ``config.output_every`` steps) and the per-step record
+(``record``) are declared by each model variant (``output_names`` and ``record`` of
+:class:`trackdamage.solver.variants.ModelVariant`): full model (engine II) Q = vertical component of the total
+wheel-rail force (both contact zones), Y = lateral force of the wheel on its rail (+ toward the field side, the EN
+14363 sign), Fx/Fy creep forces, xi/eta/phi tread creepages, delta tread approach, shift = lateral shift relative to
+the rail, N_flange/N = flange-zone and total normal force; vertical model (engine I) Q = the wheel-rail normal
+force, tgamma = |Fx xi|.
 """
 
 from __future__ import annotations
@@ -24,20 +22,11 @@ from typing import TYPE_CHECKING, Callable, Optional
 import numpy as np
 
 from ..errors import InputError
+from ..solver.histories import Histories
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..config import RunConfig
 
-#: decimated wheel outputs of the full model, in the kernel's column order (kernel_lateral O_Q ... O_N)
-FULL_OUTPUTS = ("Q", "Y", "tgamma", "tgamma_nospin", "Fx", "Fy", "xi", "eta", "phi", "delta", "shift", "N_flange", "N")
-#: per-step record of the full model
-FULL_RECORD = ("Q", "Y", "tgamma", "tgamma_nospin")
-#: decimated wheel outputs of the vertical model (Q is the normal force, tgamma = |Fx xi|)
-VERTICAL_OUTPUTS = ("Q", "tgamma", "Fx", "xi", "delta")
-#: per-step record of the vertical model
-VERTICAL_RECORD = ("Q", "tgamma")
-#: model -> (outputs, record)
-COLUMNS = {"full": (FULL_OUTPUTS, FULL_RECORD), "vertical": (VERTICAL_OUTPUTS, VERTICAL_RECORD)}
 #: DOF kinds measured in radians; every other DOF kind is a displacement in metres
 ANGULAR_DOFS = ("roll", "pitch", "yaw", "spin")
 
@@ -59,58 +48,13 @@ def dof_units(kinds) -> list[str]:
 
 
 @dataclass
-class Histories:
-    """Time histories of one run (SI units).
-
-    Parameters
-    ----------
-    t : ndarray, shape (n_out,)
-        Decimated sample times (s).
-    q : ndarray, shape (n_out, ndof)
-        Generalised coordinates at ``t`` (m, rad).
-    w : ndarray, shape (n_out, nw, len(outputs))
-        Decimated wheel outputs (N, 1, 1/m, m, J/m; module docstring).
-    outputs : tuple of str
-        Names of the columns of ``w``.
-    t_full : ndarray, shape (n_steps,)
-        Time of every step (s).
-    full : ndarray, shape (n_steps, nw, len(record))
-        Wheel quantities recorded at every step.
-    record : tuple of str
-        Names of the columns of ``full``.
-    """
-
-    t: np.ndarray
-    q: np.ndarray
-    w: np.ndarray
-    outputs: tuple[str, ...]
-    t_full: np.ndarray
-    full: np.ndarray
-    record: tuple[str, ...]
-
-    def output(self, name: str) -> np.ndarray:
-        """Decimated wheel output ``name`` (one of ``outputs``), shape (n_out, nw), SI units."""
-        return self.w[:, :, _column(name, self.outputs, "output")]
-
-    def recorded(self, name: str) -> np.ndarray:
-        """Per-step wheel quantity ``name`` (one of ``record``), shape (n_steps, nw), SI units."""
-        return self.full[:, :, _column(name, self.record, "recorded quantity")]
-
-
-def _column(name: str, names: tuple[str, ...], what: str) -> int:
-    if name not in names:
-        raise InputError(f"unknown {what} {name!r}: the histories hold {', '.join(names)}")
-    return names.index(name)
-
-
-@dataclass
 class RunContext:
     """Everything the post-processing needs to know about a run besides its histories (SI units).
 
     Parameters
     ----------
     model : str
-        "full" (engine II) or "vertical" (engine I).
+        The model variant's name ("full", "vertical", or a registered one); echoed as the summary's ``model``.
     config : RunConfig
         The run's configuration (its inputs are echoed in the summary).
     wheel_names : list of str
@@ -148,6 +92,9 @@ class RunContext:
         vertical model.
     engine_version : str
         Engine version label.
+    lateral : bool, optional
+        Whether the variant has lateral dynamics (the full summary with Y, wear with spin and running safety) or not
+        (the vertical summary); default: ``model == "full"``.
     """
 
     model: str
@@ -169,12 +116,18 @@ class RunContext:
     dof_units: list
     gauge_change: Optional[Callable[[np.ndarray], np.ndarray]]
     engine_version: str
+    lateral: Optional[bool] = None
 
     def __post_init__(self) -> None:
-        if self.model not in COLUMNS:
-            raise InputError(f"model must be one of {', '.join(COLUMNS)}, got {self.model!r}")
-        if self.model == "full" and self.gauge_change is None:
+        if self.lateral is None:
+            self.lateral = self.model == "full"
+        if self.lateral and self.gauge_change is None:
             raise InputError("the full model's RunContext needs gauge_change (rows of q -> gauge change per wheelset)")
+
+    @property
+    def kind(self) -> str:
+        """The summary and dataset layout: "full" (lateral dynamics) or "vertical"."""
+        return "full" if self.lateral else "vertical"
 
     @property
     def wheel(self) -> str:
@@ -187,5 +140,4 @@ class RunContext:
         return self.wheel_names[self.healthy_wheel_index]
 
 
-__all__ = ["Histories", "RunContext", "dof_units", "FULL_OUTPUTS", "FULL_RECORD", "VERTICAL_OUTPUTS",
-           "VERTICAL_RECORD", "COLUMNS", "ANGULAR_DOFS"]
+__all__ = ["Histories", "RunContext", "dof_units", "ANGULAR_DOFS"]

@@ -28,7 +28,6 @@ import math
 
 import numpy as np
 
-from ..errors import InputError
 from .histories import Histories, RunContext
 
 #: tolerance (m) on the start of the evaluation window at the settling distance
@@ -47,7 +46,7 @@ def summarize(h: Histories, ctx: RunContext, wall_s: float) -> dict:
     h : Histories
         The run's time histories (SI units).
     ctx : RunContext
-        The run's description; ``ctx.model`` selects the full (engine II) or vertical (engine I) summary.
+        The run's description; ``ctx.kind`` selects the full (engine II: lateral dynamics) or vertical (engine I) summary.
     wall_s : float
         Wall-clock time of the run (s), reported as ``wall_s``.
 
@@ -56,11 +55,9 @@ def summarize(h: Histories, ctx: RunContext, wall_s: float) -> dict:
     dict
         Plain summary dict (floats, ints, strings; the ``*_all`` keys are dicts), in the engine's key order.
     """
-    if ctx.model == "full":
+    if ctx.kind == "full":
         return full_model_summary(h, ctx, wall_s)
-    if ctx.model == "vertical":
-        return vertical_model_summary(h, ctx, wall_s)
-    raise InputError(f"model must be 'full' or 'vertical', got {ctx.model!r}")
+    return vertical_model_summary(h, ctx, wall_s)
 
 
 def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
@@ -73,7 +70,7 @@ def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
     Q, Y = h.recorded("Q")[keep], h.recorded("Y")[keep]
     Qw, Yw = h.recorded("Q")[keep, w], h.recorded("Y")[keep, w]  # contiguous series of the evaluated wheel
     Y_qst = quasi_static_value(Yw, ctx.dt)
-    out: dict = {"model": "full"}
+    out: dict = {"model": ctx.model}
     out.update(peak_force_damage(t, Qw, h.recorded("Q")[keep, w_h], period, Y_qst))
     out.update(lateral_force_values(t, Qw, Yw, period, Y_qst, ctx))
     out.update(wear_and_rcf(t, h.recorded("tgamma")[keep, w], h.recorded("tgamma_nospin")[keep, w], period))
@@ -90,7 +87,7 @@ def vertical_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict
     (parameters as :func:`summarize`)."""
     t, period, keep = evaluation_window(h, ctx)
     Q = h.recorded("Q")
-    out: dict = {"model": "vertical"}
+    out: dict = {"model": ctx.model}
     out.update(peak_force_damage(t, Q[keep, ctx.wheel_index], Q[keep, ctx.healthy_wheel_index], period, 0.0))
     out.update(wear_and_rcf(t, h.recorded("tgamma")[keep, ctx.wheel_index], None, period))
     out["healthy_wheel"] = ctx.healthy_wheel

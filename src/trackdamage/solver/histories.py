@@ -6,13 +6,30 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import InputError
+
 
 @dataclass
 class Histories:
-    """Decimated state and wheel outputs, and the outputs recorded at every step, with their names.
+    """Time histories of one run (SI units).
 
-    ``t`` (n_out,) s and ``q`` (n_out, ndof) m or rad; ``w`` (n_out, nw, len(outputs)) the variant's wheel outputs;
-    ``t_full`` (n_steps,) s and ``full`` (n_steps, nw, len(record)) the outputs recorded at every step."""
+    Parameters
+    ----------
+    t : ndarray, shape (n_out,)
+        Decimated sample times (s).
+    q : ndarray, shape (n_out, ndof)
+        Generalised coordinates at ``t`` (m, rad).
+    w : ndarray, shape (n_out, nw, len(outputs))
+        Decimated wheel outputs (SI units; names in ``outputs``, declared by the model variant).
+    outputs : tuple of str
+        Names of the columns of ``w``.
+    t_full : ndarray, shape (n_steps,)
+        Time of every step (s).
+    full : ndarray, shape (n_steps, nw, len(record))
+        Wheel quantities recorded at every step.
+    record : tuple of str
+        Names of the columns of ``full``.
+    """
 
     t: np.ndarray
     q: np.ndarray
@@ -23,12 +40,18 @@ class Histories:
     record: tuple[str, ...]
 
     def output(self, name: str) -> np.ndarray:
-        """Decimated wheel output ``name``, (n_out, nw)."""
-        return self.w[:, :, self.outputs.index(name)]
+        """Decimated wheel output ``name`` (one of ``outputs``), shape (n_out, nw), SI units."""
+        return self.w[:, :, _column(name, self.outputs, "output")]
 
     def recorded(self, name: str) -> np.ndarray:
-        """Per-step wheel output ``name``, (n_steps, nw)."""
-        return self.full[:, :, self.record.index(name)]
+        """Per-step wheel quantity ``name`` (one of ``record``), shape (n_steps, nw), SI units."""
+        return self.full[:, :, _column(name, self.record, "recorded quantity")]
+
+
+def _column(name: str, names: tuple[str, ...], what: str) -> int:
+    if name not in names:
+        raise InputError(f"unknown {what} {name!r}: the histories hold {', '.join(names)}")
+    return names.index(name)
 
 
 __all__ = ["Histories"]

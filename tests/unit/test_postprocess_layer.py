@@ -1,9 +1,10 @@
-"""The post-processing layer reproduces today's engine summary and Dataset exactly (issue 11), for both models.
+"""The post-processing layer (issue 11): a pure function of the solver's histories and the run's context.
 
-A short run of each model (12 m, 40 mm flat, ERRI low, 60 km/h) goes through today's ``Simulation``; its histories
-and attributes are converted into the layer's ``Histories`` and ``RunContext`` by the adapter below (to be deleted
-when ``Simulation`` builds them itself), and ``summarize`` / ``to_dataset`` must give the same keys in the same order
-with bit-identical values, and an identical Dataset but for the added ``summary_units`` attribute.
+A short run of each model (12 m, 40 mm flat, ERRI low, 60 km/h): ``summarize`` / ``to_dataset`` of its histories and
+``Simulation.run_context()`` give the run's own summary and Dataset again (the post-processing holds no hidden state),
+every key is in the schema, the Dataset carries the units, and bad histories or contexts are refused. (Before the
+layer was wired into ``Simulation`` this test compared it with the engine's former built-in summary, key for key and
+bit for bit; the golden runs, tests/regression/test_golden_runs.py, now guard the numbers.)
 """
 
 import json
@@ -15,35 +16,9 @@ import xarray as xr
 
 from trackdamage import RunConfig
 from trackdamage.postprocess.dataset import UNITS_ATTRIBUTE, to_dataset
-from trackdamage.postprocess.histories import (FULL_OUTPUTS, FULL_RECORD, VERTICAL_OUTPUTS, VERTICAL_RECORD,
-                                               Histories, RunContext, dof_units)
 from trackdamage.postprocess.schema import RunSummary, keys_for, unit
 from trackdamage.postprocess.summary import summarize
-from trackdamage.simulation import ENGINE_VERSION, Simulation
-
-
-# --- the adapter from today's Simulation (deleted when Simulation builds Histories and RunContext itself) ---------
-def histories_of(sim, h) -> Histories:
-    if sim.model_name == "full":
-        return Histories(h.t, h.q, h.w, FULL_OUTPUTS, h.t_full, h.full, FULL_RECORD)
-    w = np.stack([h.N, np.abs(h.Fx * h.xi), h.Fx, h.xi, h.delta], axis=-1)
-    return Histories(h.t, h.q, w, VERTICAL_OUTPUTS, h.t_full, np.stack([h.N_full, h.tg_full], axis=-1),
-                     VERTICAL_RECORD)
-
-
-def context_of(sim) -> RunContext:
-    cfg, m = sim.config, sim.model
-    names = list(m.wheel_names)
-    torque = sim.vehicle["drive"]["torque"] if cfg.axle_torque_kNm is None else cfg.axle_torque_kNm * 1e3
-    return RunContext(
-        model=sim.model_name, config=cfg, wheel_names=names,
-        wheelsets=[(i, i + 1) for i in range(0, len(names), 2)],
-        wheelset_names=[f"wheelset{j + 1}" for j in range(len(names) // 2)],
-        wheel_index=sim.wheel_index, healthy_wheel_index=sim._healthy_wheel_index(), dt=sim.dt, speed=sim.speed,
-        wheel_radius=sim.wheel_radius, settling=sim.settling, static_wheel_load=sim.static_wheel_load,
-        axle_torque=torque, n_steps=sim.n_steps, q_static=sim.q_static, dof_labels=m.dofmap.labels(),
-        dof_units=dof_units(d for _, d in m.dofmap.entries),
-        gauge_change=sim._gauge_change if sim.model_name == "full" else None, engine_version=ENGINE_VERSION)
+from trackdamage.simulation import Simulation
 
 
 # -----------------------------------------------------------------------------------------------------------------
@@ -53,7 +28,7 @@ def run(request):
                     speed_kmh=60.0)
     sim = Simulation(cfg)
     res = sim.run()
-    return sim, res, histories_of(sim, res.histories), context_of(sim)
+    return sim, res, res.histories, sim.run_context()
 
 
 def identical(a, b) -> bool:
@@ -67,7 +42,7 @@ def identical(a, b) -> bool:
     return a == b
 
 
-def test_summary_is_todays_key_for_key(run):
+def test_summary_is_a_pure_function_of_histories_and_context(run):
     sim, res, h, ctx = run
     new = summarize(h, ctx, res.summary["wall_s"])
     assert list(new) == list(res.summary)
@@ -82,7 +57,7 @@ def test_summary_runs_at_least_one_revolution_with_a_flat_impact(run):
     assert new["wall_s"] == 0.0
 
 
-def test_dataset_is_todays_but_for_the_units_attribute(run):
+def test_dataset_is_the_runs_own_with_the_units_attribute(run):
     sim, res, h, ctx = run
     summary = summarize(h, ctx, res.summary["wall_s"])
     ds = to_dataset(h, ctx, summary)
@@ -90,7 +65,6 @@ def test_dataset_is_todays_but_for_the_units_attribute(run):
     scalar = [k for k, v in summary.items() if not isinstance(v, dict)]
     assert list(units) == scalar and all(units[k] == unit(k) for k in scalar)
     assert units["Q_kN"] == "kN" and units["R_cf"] == "1e-5 per axle passage"
-    del ds.attrs[UNITS_ATTRIBUTE]
     xr.testing.assert_identical(ds, res.dataset)
     assert list(ds.data_vars) == list(res.dataset.data_vars) and list(ds.attrs) == list(res.dataset.attrs)
 
@@ -127,8 +101,6 @@ def test_histories_and_context_refuse_bad_input(run):
         h.output("bogus")
     with pytest.raises(InputError, match="'Fx'"):
         h.recorded("Fx")  # decimated only, never recorded per step
-    with pytest.raises(InputError, match="'hybrid'"):
-        dataclasses.replace(ctx, model="hybrid")
     with pytest.raises(InputError, match="gauge_change"):
-        dataclasses.replace(ctx, model="full", gauge_change=None)
+        dataclasses.replace(ctx, lateral=True, gauge_change=None)
     assert ctx.wheel == ctx.config.wheel and ctx.healthy_wheel != ctx.wheel
