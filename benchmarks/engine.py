@@ -13,7 +13,12 @@ subprocess; the wall time and real-time factor (simulated s per wall s) of the f
 and the same case through the pure-Python twin of the kernel for a short span around the first flat impact, with the
 speed ratio and the agreement of the peak normal force (Q over that span) between the two.
 
+``--baseline DIR`` (issue 11: "before and after in the same run"): the real-time factor of the same runs (both
+models, 40 mm / 90 km/h) by this checkout and by another checkout DIR of trackdamage (e.g. a git worktree of the
+commit before a change), alternating in fresh subprocesses (each warmed once, cache loaded), best of ``--repeat``.
+
 Run:  .venv/bin/python benchmarks/engine.py [--distance 25]                 (engine II, full model)
+      .venv/bin/python benchmarks/engine.py --baseline ../baseline [--repeat 3] (this checkout against another)
       .venv/bin/python benchmarks/engine.py --model vertical [--span-ms 6]  (engine I)
       .venv/bin/python benchmarks/engine.py --table-b1 [--model vertical]   (engine beside Table B1, 15 runs)
 """
@@ -69,7 +74,12 @@ def main() -> None:
     ap.add_argument("--table-b1", action="store_true",
                     help="print Q, T_cf, Tgamma for L = 0..40 mm at 30/60/90 km/h beside Table B1 and exit")
     ap.add_argument("--model", choices=("full", "vertical"), default="full")
+    ap.add_argument("--baseline", default=None, help="another trackdamage checkout to compare the speed with")
+    ap.add_argument("--repeat", type=int, default=3)
     args = ap.parse_args()
+    if args.baseline:
+        compare_with_baseline(args.baseline, 25.0 if args.distance is None else args.distance, args.repeat)
+        return
     if args.table_b1:
         from trackdamage.config import RunConfig
 
@@ -127,6 +137,40 @@ def main() -> None:
               f"numba {tc * 1e3:.2f} ms, Python {tp:.2f} s -> speed ratio {tp / tc:.0f}x; "
               f"peak N numba {qc / 1e3:.6f} kN, Python {qp / 1e3:.6f} kN, rel. diff {abs(qc - qp) / qc:.1e}; "
               f"max |dq| {np.abs(hc.q - hp.q).max():.1e}")
+
+
+_RTF_RUN = """
+import sys, time
+from trackdamage.config import RunConfig
+from trackdamage.simulation import Simulation
+model, distance = sys.argv[1], float(sys.argv[2])
+cfg = RunConfig(speed_kmh=90, flat_length_mm=40, distance_m=distance, dt_ms=0.05, model=model)
+Simulation(cfg.updated(distance_m=9.0)).run()  # warm: cache load, contact table
+s = Simulation(cfg).run().summary
+print(s["sim_s"] / s["wall_s"], s["Q_kN"])
+"""
+
+
+def compare_with_baseline(baseline: str, distance: float, repeat: int) -> None:
+    """Real-time factors of this checkout and of ``baseline`` (module docstring)."""
+    here = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "src")
+    there = os.path.join(os.path.abspath(baseline), "src")
+    print(f"machine: {platform.platform()}, python {platform.python_version()}, CPUs {os.cpu_count()}, "
+          f"CPU '{cpu_model()}'; one core per run; best of {repeat}, alternating")
+    for model in ("full", "vertical"):
+        best = {"this": 0.0, "baseline": 0.0}
+        q = {}
+        for _ in range(repeat):
+            for label, src in (("this", here), ("baseline", there)):
+                env = dict(os.environ, PYTHONPATH=src)
+                out = subprocess.run([sys.executable, "-c", _RTF_RUN, model, str(distance)], env=env,
+                                     capture_output=True, text=True, check=True)
+                rtf, qk = (float(x) for x in out.stdout.split())
+                best[label] = max(best[label], rtf)
+                q[label] = qk
+        print(f"{model:8s} 40 mm / 90 km/h, {distance:g} m: real-time factor this {best['this']:.2f}x, baseline "
+              f"{best['baseline']:.2f}x -> ratio {best['this'] / best['baseline']:.3f}; Q {q['this']:.6f} / "
+              f"{q['baseline']:.6f} kN")
 
 
 def full_model(distance: float) -> None:

@@ -33,6 +33,18 @@ def static_residual(model: Model, q: np.ndarray, pure_python: bool = False) -> n
     return out / model.minv
 
 
+def static_jacobian(model: Model, q: np.ndarray, pure_python: bool = False) -> np.ndarray:
+    """Central-difference Jacobian (N/m, N m/rad, ...) of :func:`static_residual` at ``q``, step
+    :data:`JACOBIAN_STEP`, computed in one compiled call (:func:`trackdamage.solver.stepper.static_jacobian`)."""
+    kern = model.variant.kernel(pure_python)
+    step = stepper if not pure_python else _pure_stepper()
+    J = np.empty((model.ndof, model.ndof))
+    wout = np.zeros((len(model.wheels), len(model.variant.outputs)))
+    step.static_jacobian(kern.rhs, np.ascontiguousarray(q, dtype=float), JACOBIAN_STEP, *model.kernel_args(),
+                         model.new_hold(), J, wout)
+    return J
+
+
 def _pure_stepper():
     from .reference import pure_python_kernel
 
@@ -85,11 +97,7 @@ def static_equilibrium(model: Model, tol: float = TOLERANCE, max_iter: int = 60)
         scale = np.max(np.abs(model.fext))
         for _ in range(max_iter):
             r = static_residual(model, q)
-            J = np.empty((n, n))
-            for j in range(n):
-                dq = np.zeros(n)
-                dq[j] = JACOBIAN_STEP
-                J[:, j] = (static_residual(model, q + dq) - static_residual(model, q - dq)) / (2 * JACOBIAN_STEP)
+            J = static_jacobian(model, q)
             step = np.linalg.lstsq(J, -r, rcond=1e-12)[0]
             lam = 1.0
             rn0 = np.linalg.norm(r)

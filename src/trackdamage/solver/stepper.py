@@ -67,6 +67,7 @@ else:
         types.float64, types.int64, *_MODEL, _f2, _f1, types.float64[:, :, ::1], types.float64[:, :, ::1],
         types.float64[:, :, ::1])
     _STATIC_SIGNATURE = types.int64(_RHS, _f1, *_MODEL, types.float64[:, :, ::1], _f1, _f2)
+    _JACOBIAN_SIGNATURE = types.int64(_RHS, _f1, types.float64, *_MODEL, types.float64[:, :, ::1], _f2, _f2)
 
     def compiled(signature):
         return njit(signature, cache=True)
@@ -146,5 +147,31 @@ def evaluate(rhs, q, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_
                dtab, tab, AI, AF, out, wout, hold, False)
 
 
+@compiled(None if PURE else _JACOBIAN_SIGNATURE)
+def static_jacobian(rhs, q, h, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+                    dtab, tab, AI, AF, hold, J, wout):
+    """Central-difference Jacobian J[i, j] = (r_i(q + h e_j) - r_i(q - h e_j)) / 2h of the generalised force at rest
+    r = acc / minv (the static solver's residual), all columns in one compiled call. Returns the worst rhs status."""
+    n = q.shape[0]
+    v = np.zeros(n)
+    ap = np.empty(n)
+    am = np.empty(n)
+    qs = q.copy()
+    worst = 0
+    for j in range(n):
+        qs[j] = q[j] + h
+        st = rhs(qs, v, 0.0, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+                 dtab, tab, AI, AF, ap, wout, hold, False)
+        worst = max(worst, st)
+        qs[j] = q[j] - h
+        st = rhs(qs, v, 0.0, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
+                 dtab, tab, AI, AF, am, wout, hold, False)
+        worst = max(worst, st)
+        qs[j] = q[j]
+        for i in range(n):
+            J[i, j] = (ap[i] / minv[i] - am[i] / minv[i]) / (2.0 * h)
+    return worst
+
+
 __all__ = ["RHS_SIGNATURE", "STATUS_NAN", "STATUS_OK", "STATUS_PENETRATION", "STATUS_RANGE", "evaluate",
-           "run_chunk"]
+           "run_chunk", "static_jacobian"]
