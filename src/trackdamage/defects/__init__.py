@@ -1,7 +1,10 @@
-"""Rolling-stock defects: the wheel flat as a wheel-centre trajectory, Jenkins P1/P2 bounds."""
+"""Rolling-stock defects: registered wheel defects (:mod:`.registry`, built-ins ``flat`` and ``polygon``), their
+wheel-centre drop tables (:mod:`.envelope`), the wheel flat as a wheel-centre trajectory, Jenkins P1/P2 bounds."""
 
 from __future__ import annotations
 
+from .builtin import FlatDefect, PolygonDefect
+from .envelope import DefectTable, defect_table, defect_tables, wheel_centre_drop, wheel_defects
 from .flat import (
     SHAPES,
     WheelFlat,
@@ -12,6 +15,7 @@ from .flat import (
     flat_half_angle,
     radius_deviation,
 )
+from .registry import defect_kinds, make_defect, register_defect, unregister_defect
 from .jenkins import (
     GMTT0088_DIP_ANGLE,
     GMTT0088_P2_LIMIT,
@@ -24,6 +28,17 @@ from .jenkins import (
 )
 
 __all__ = [
+    "DefectTable",
+    "FlatDefect",
+    "PolygonDefect",
+    "defect_kinds",
+    "defect_table",
+    "defect_tables",
+    "make_defect",
+    "register_defect",
+    "unregister_defect",
+    "wheel_centre_drop",
+    "wheel_defects",
     "GMTT0088_DIP_ANGLE",
     "GMTT0088_P2_LIMIT",
     "GMTT0088_TRACK_DAMPING",
