@@ -3,6 +3,13 @@
 A :class:`RunConfig` is plain data. It is read from and written to TOML, hashed for the campaign run store, and turned
 into SI values only inside the engine. Unknown keys and bad values raise :class:`~trackdamage.errors.InputError` with a
 message naming the key and value.
+
+Wheel defects. ``flat_length_mm`` (with ``flat_shape``) is the shorthand for one built-in flat on ``wheel``; any
+registered defect (:func:`trackdamage.defects.register_defect`) goes into ``defects``, a list of tables
+``{"kind": name, "wheel": "2L", **params}`` (TOML ``[[defects]]`` or ``[[run.defects]]``); both may be given. Every
+defect is built when the config is made (with the wheel radius of the ``vehicle`` set if its factory takes one), so a
+bad kind or parameter fails here. ``updated`` also takes the keys ``"defects.<i>.<param>"`` (the parameter of the
+run's i-th defect, 0-based), which campaigns vary.
 """
 
 from __future__ import annotations
@@ -15,11 +22,22 @@ import tomllib
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_serializer, model_validator
 
 from .errors import InputError
 
-WHEEL_NAME = re.compile(r"^([1-4])([LR])$")
+#: a wheel: wheelset number (1, 2, ...) and side; the engine checks that the vehicle has it
+WHEEL_NAME = re.compile(r"^([1-9][0-9]*)([LR])$")
+#: a defect parameter as a run-config key: ``defects.<index>.<parameter>``
+DEFECT_KEY = re.compile(r"^defects\.([0-9]+)\.([A-Za-z_][A-Za-z0-9_]*)$")
+
+
+def check_wheel_name(v: Any) -> str:
+    """A wheel name ("1R", "2l", ...) upper-cased and checked against :data:`WHEEL_NAME`; ValueError otherwise."""
+    w = str(v).strip().upper()
+    if not WHEEL_NAME.match(w):
+        raise ValueError(f"unknown wheel {w!r}: use a wheelset number and side L or R, e.g. '1R'")
+    return w
 
 
 #: highest speed a run accepts (km/h): well above the wheel-on-rail world record, 574.8 km/h (TGV V150, 2007),
@@ -45,6 +63,33 @@ class InputModel(BaseModel):
             raise InputError(validation_message(exc)) from None
 
 
+class DefectSpec(BaseModel):
+    """One wheel defect of a run: ``kind`` (a registered defect kind), ``wheel`` ("2L", ...) and the defect's own
+    parameters as further keys (in the user's units, e.g. ``amplitude_mm``), available as :attr:`params`."""
+
+    model_config = ConfigDict(extra="allow", frozen=True)
+
+    kind: str = Field(description="registered defect kind (trackdamage.defects.defect_kinds())")
+    wheel: str = Field(description="wheel carrying the defect: wheelset number and side L/R, e.g. '2L'")
+
+    @field_validator("wheel", mode="before")
+    @classmethod
+    def _wheel_name(cls, v: Any) -> str:
+        return check_wheel_name(v)
+
+    @model_validator(mode="after")
+    def _known(self) -> "DefectSpec":
+        from .defects.registry import check_parameters
+
+        check_parameters(self.kind, self.params)
+        return self
+
+    @property
+    def params(self) -> dict[str, Any]:
+        """The defect's parameters (everything but ``kind`` and ``wheel``)."""
+        return dict(self.__pydantic_extra__ or {})
+
+
 class RunConfig(InputModel):
     """One simulation run (the paper's Step 2-3 of Fig. 8).
 
@@ -58,7 +103,8 @@ class RunConfig(InputModel):
                                          "scan above the 574.8 km/h wheel-on-rail record)")
     flat_length_mm: float = Field(0.0, ge=0.0, description="wheel flat length L_f (mm); 0 is a healthy wheel")
     flat_shape: Literal["haversine", "chord"] = Field("haversine", description="haversine (Eq. 1) or fresh chord flat")
-    wheel: str = Field("1R", description="wheel carrying the flat: wheelset number 1-4 and side L/R, e.g. '1R'")
+    wheel: str = Field("1R", description="wheel carrying the flat shorthand and reported in the summary: wheelset "
+                                         "number and side L/R, e.g. '1R' (the engine checks the vehicle has it)")
     distance_m: float = Field(100.0, gt=0.0, description="travelled distance simulated (m), settling included; the "
                               "default 100 m agrees with a 4x longer record within its CI for every intensive summary "
                               "key (benchmarks/record_convergence.py)")
@@ -74,6 +120,9 @@ class RunConfig(InputModel):
     model: Literal["full", "vertical"] = Field(
         "full", description="full = engine II (lateral dynamics, full creep); vertical = engine I (vertical-longitudinal)"
     )
+    defects: tuple[DefectSpec, ...] = Field(
+        (), description="wheel defects: tables {kind, wheel, **params} of registered kinds (besides the flat shorthand)"
+    )
 
     @field_validator("axle_torque_kNm")
     @classmethod
@@ -85,10 +134,41 @@ class RunConfig(InputModel):
     @field_validator("wheel")
     @classmethod
     def _wheel_name(cls, v: str) -> str:
-        v = v.strip().upper()
-        if not WHEEL_NAME.match(v):
-            raise ValueError(f"unknown wheel {v!r}: use wheelset 1-4 and side L or R, e.g. '1R'")
-        return v
+        return check_wheel_name(v)
+
+    @model_serializer(mode="wrap")
+    def _dump(self, handler):
+        """Without defects the dump is exactly the one before the field existed (run ids, stored records and plans
+        stay as they were); with defects they are a list of plain tables (JSON round-trips unchanged)."""
+        data = handler(self)
+        if not data.get("defects"):
+            data.pop("defects", None)
+        else:
+            data["defects"] = list(data["defects"])
+        return data
+
+    @model_validator(mode="after")
+    def _build_defects(self) -> "RunConfig":
+        """Build every defect once (the wheel radius of the vehicle set for factories that take ``wheel_radius``)."""
+        if not self.defects:
+            return self
+        from .defects.registry import accepts_wheel_radius, make_defect
+
+        radius = None
+        for i, spec in enumerate(self.defects):
+            where = f"defects[{i}] ({spec.kind} on {spec.wheel})"
+            if radius is None and accepts_wheel_radius(spec.kind):
+                from .params import load_vehicle
+
+                try:
+                    radius = load_vehicle(self.vehicle)["wheelset"]["wheel_radius"]
+                except InputError as exc:
+                    raise ValueError(f"{where}: needs the wheel radius of vehicle {self.vehicle!r}: {exc}") from None
+            try:
+                make_defect(spec.kind, wheel_radius=radius, **spec.params)
+            except InputError as exc:
+                raise ValueError(f"{where}: {exc}") from None
+        return self
 
     # --- I/O -----------------------------------------------------------------------------------------------------
     @classmethod
@@ -98,21 +178,72 @@ class RunConfig(InputModel):
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "RunConfig":
-        """Read a run configuration from a TOML file (keys as the fields of this class)."""
+        """Read a run configuration from a TOML file (keys as the fields of this class, at the top level or in a
+        ``[run]`` table; defects as ``[[defects]]`` or ``[[run.defects]]``)."""
         data = read_toml(path)
-        data = data.get("run", data)
-        return cls.from_dict(data)
+        run = data.get("run", data)
+        if run is not data and "defects" in data:
+            if not isinstance(run, dict) or "defects" in run:
+                raise InputError(f"{path}: give the defects as [[defects]] or as [[run.defects]], not both")
+            run = {**run, "defects": data["defects"]}
+        return cls.from_dict(run)
 
     def updated(self, **changes: Any) -> "RunConfig":
-        """A copy with some fields changed (validated)."""
+        """A copy with some fields changed (validated); None values are ignored.
+
+        Parameters
+        ----------
+        **changes
+            Field names -> new values, and ``"defects.<i>.<param>"`` -> a new value of parameter ``param`` (or
+            ``kind``, ``wheel``) of the i-th defect (0-based), applied after a new ``defects`` list if both are given.
+        """
         data = self.model_dump()
-        data.update({k: v for k, v in changes.items() if v is not None})
+        dotted = {k: v for k, v in changes.items() if v is not None and DEFECT_KEY.match(k)}
+        data.update({k: v for k, v in changes.items() if v is not None and k not in dotted})
+        if dotted:
+            defects = [dict(d) for d in (data.get("defects") or ())]
+            for key, value in dotted.items():
+                i, name = _defect_key(key)
+                if i >= len(defects):
+                    raise InputError(f"{key}: the run has {len(defects)} defect(s), no defect {i}")
+                defects[i][name] = value
+            data["defects"] = defects
         return RunConfig.from_dict(data)
 
+    def value_of(self, key: str) -> Any:
+        """The value of a field, or of ``"defects.<i>.<param>"`` (the parameter's factory default when the defect does
+        not set it; None when the run has no defect i or the parameter has no default)."""
+        if key in type(self).model_fields:
+            return getattr(self, key)
+        i, name = _defect_key(key)
+        if i >= len(self.defects):
+            return None
+        spec = self.defects[i]
+        if name in ("kind", "wheel"):
+            return getattr(spec, name)
+        if name in spec.params:
+            return spec.params[name]
+        from .defects.registry import parameter_default
+
+        return parameter_default(spec.kind, name)
+
     def run_id(self, engine_version: str) -> str:
-        """A stable hash of the full input and the engine version (the campaign run store key)."""
+        """A stable hash of the full input and the engine version (the campaign run store key). A run without
+        ``defects`` hashes exactly as before that field existed (its dump leaves the key out), so stored runs stay valid."""
         payload = json.dumps({"config": self.model_dump(), "engine": engine_version}, sort_keys=True)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
+
+
+def is_defect_key(key: str) -> bool:
+    """Whether ``key`` (str) is a defect parameter key ``defects.<i>.<param>``."""
+    return isinstance(key, str) and DEFECT_KEY.match(key) is not None
+
+
+def _defect_key(key: str) -> tuple[int, str]:
+    m = DEFECT_KEY.match(key) if isinstance(key, str) else None
+    if m is None:
+        raise InputError(f"unknown run parameter {key!r}: use a RunConfig field or 'defects.<i>.<parameter>'")
+    return int(m.group(1)), m.group(2)
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:

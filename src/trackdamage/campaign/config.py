@@ -26,6 +26,30 @@ surrogate per index (Step 6, Section 3.2). The TOML file looks like::
     [surrogate]
     indices = ["q_TS", "q_TCF", "q_AW", "q_RCF"]
 
+Wheel defects. ``[[base.defects]]`` tables give the base run's defects (``kind``, ``wheel`` and the defect's
+parameters, as :class:`~trackdamage.config.RunConfig` ``defects``). A defect parameter is an input under the key
+``"defects.<i>.<param>"``: the parameter ``param`` of the base run's i-th defect (0-based, in file order), quoted in
+TOML (unquoted dotted keys, i.e. nested tables ``defects.0.amplitude_mm = ...``, mean the same)::
+
+    [[base.defects]]
+    kind = "polygon"
+    wheel = "2L"
+    order = 20
+    amplitude_mm = 0.05         # the value every run has unless [vary] changes it
+
+    [vary]
+    speed_kmh = {min = 30, max = 90}
+    "defects.0.amplitude_mm" = {min = 0.0, max = 0.1}   # numeric: any design, a surrogate input
+
+    [baseline]                  # required when [base] has defects: say what the normal train carries
+    speed_kmh = 30
+    flat_length_mm = 0
+    "defects.0.amplitude_mm" = 0.0                      # or: defects = [] (no defect at all)
+
+Such an input is numeric (range, or values that are all numbers) and then is a surrogate input like the fields. A
+varied defect parameter must keep a number in the baseline (set it there, e.g. to 0, rather than ``defects = []``),
+since the baseline is a point of the surrogate's table.
+
 ``replicates`` (default 1) runs every design point and the baseline N times with the irregularity seeds
 ``base.seed + r``, r = 0..N-1 (replicate 0 is the run a campaign without replicates makes, same run id), and the
 table aggregates them (:func:`trackdamage.campaign.table.aggregate_replicates`).
@@ -42,7 +66,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
-from ..config import InputModel, RunConfig, read_toml, validated
+from ..config import InputModel, RunConfig, is_defect_key, read_toml, validated
 from ..errors import InputError
 
 RUN_FIELDS = tuple(RunConfig.model_fields)
@@ -205,17 +229,26 @@ class CampaignConfig(InputModel):
         if not isinstance(v, dict):
             return v
         out = {}
-        for key, spec in v.items():
+        for key, spec in _flatten_defect_keys(v).items():
             out[key] = {"values": list(spec)} if isinstance(spec, (list, tuple)) else spec
         return out
+
+    @field_validator("baseline", mode="before")
+    @classmethod
+    def _baseline_keys(cls, v: Any) -> Any:
+        return _flatten_defect_keys(v) if isinstance(v, dict) else v
 
     @model_validator(mode="after")
     def _check(self) -> "CampaignConfig":
         if not self.vary:
             raise ValueError("[vary] is empty: name at least one input to vary")
+        for key in self.base:
+            if is_defect_key(key):
+                raise ValueError(f"base: {key!r}: give the base run's defects as [[base.defects]] tables")
         for key in list(self.base) + list(self.vary) + list(self.baseline):
-            if key not in RUN_FIELDS:
-                raise ValueError(f"unknown run parameter {key!r}: use one of {', '.join(RUN_FIELDS)}")
+            if key not in RUN_FIELDS and not is_defect_key(key):
+                raise ValueError(f"unknown run parameter {key!r}: use one of {', '.join(RUN_FIELDS)} "
+                                 "or 'defects.<i>.<parameter>'")
         for key in self.vary:
             if key in self.base:
                 raise ValueError(f"{key!r} is both in [base] and in [vary]")
@@ -229,24 +262,43 @@ class CampaignConfig(InputModel):
         # every varied value and the baseline must make a valid run
         base = self.base_run()
         for key, spec in self.vary.items():
-            if self.design.kind in ("uniform", "lhs", "adaptive") and key not in NUMERIC_FIELDS:
+            if self.design.kind in ("uniform", "lhs", "adaptive") and not self.is_numeric(key):
                 raise ValueError(f"design {self.design.kind!r} needs numeric inputs; {key!r} is not")
-            if spec.values is None and key not in NUMERIC_FIELDS:
+            if spec.values is None and key not in NUMERIC_FIELDS and not is_defect_key(key):
                 raise ValueError(f"{key!r} is not numeric: give 'values', not a range")
             for value in spec.grid_levels() if spec.values is not None else spec.bounds:
                 try:
                     base.updated(**{key: value})
                 except InputError as exc:
                     raise ValueError(f"vary.{key} = {value!r}: {exc}") from None
+        if base.defects and not any(k == "defects" or is_defect_key(k) for k in self.baseline):
+            raise ValueError(
+                f"[base] has {len(base.defects)} defect(s): say in [baseline] what the normal train carries, e.g. "
+                '"defects.0.<parameter>" = 0 or defects = [] (none)'
+            )
         try:
-            base.updated(**self.baseline)
+            bl = base.updated(**self.baseline)
         except InputError as exc:
             raise ValueError(f"baseline: {exc}") from None
+        for key in self.vary:
+            if is_defect_key(key) and self.is_numeric(key) and not _is_number(bl.value_of(key)):
+                raise ValueError(f"baseline has no number for the varied input {key!r} (got {bl.value_of(key)!r}): "
+                                 f'set "{key}" in [baseline]')
         if self.surrogate.inputs is not None:
             for key in self.surrogate.inputs:
-                if key not in self.vary or key not in NUMERIC_FIELDS:
+                if key not in self.vary or not self.is_numeric(key):
                     raise ValueError(f"surrogate input {key!r} is not a numeric varied input")
         return self
+
+    def is_numeric(self, key: str) -> bool:
+        """Whether the varied input ``key`` (str) is numeric: a numeric RunConfig field, or a defect parameter
+        ``defects.<i>.<param>`` given as a range or as values that are all numbers."""
+        if key in NUMERIC_FIELDS:
+            return True
+        spec = self.vary.get(key)
+        if not is_defect_key(key) or spec is None:
+            return False
+        return spec.values is None or all(_is_number(v) for v in spec.values)
 
     # ---------------------------------------------------------------------------------------------------------
     def base_run(self) -> RunConfig:
@@ -271,7 +323,7 @@ class CampaignConfig(InputModel):
         not invariant to the column order, and this order reproduces the paper's printed theta, Section 4.2)."""
         if self.surrogate.inputs is not None:
             return self.surrogate.inputs
-        numeric = [k for k in self.vary if k in NUMERIC_FIELDS]
+        numeric = [k for k in self.vary if self.is_numeric(k)]
         first = [k for k in ("speed_kmh", "flat_length_mm") if k in numeric]
         return tuple(first + [k for k in numeric if k not in first])
 
@@ -318,6 +370,26 @@ class CampaignConfig(InputModel):
                 raise InputError(f"{key!r} is varied in this campaign; it cannot be overridden in [base]")
             data["base"][key] = value
         return CampaignConfig.from_dict(_drop_none(data))
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def _flatten_defect_keys(table: dict[str, Any]) -> dict[str, Any]:
+    """``{"defects": {"0": {"amplitude_mm": x}}}`` (TOML's unquoted dotted key) -> ``{"defects.0.amplitude_mm": x}``;
+    a ``defects`` list (a whole new defect list) is kept as it is."""
+    out: dict[str, Any] = {}
+    for key, value in table.items():
+        if key == "defects" and isinstance(value, dict):
+            for idx, params in value.items():
+                if not isinstance(params, dict):
+                    raise ValueError(f"defects.{idx}: expected a table of defect parameters, got {params!r}")
+                for name, v in params.items():
+                    out[f"defects.{idx}.{name}"] = v
+        else:
+            out[key] = value
+    return out
 
 
 def _drop_none(data: Any) -> Any:

@@ -143,7 +143,7 @@ def plan_runs(cfg: CampaignConfig, engine_version: str, points: list[dict[str, A
     bl = cfg.baseline_run()
     bid = bl.run_id(engine_version)
     if bid not in seen:
-        point = {a: getattr(bl, a) for a in cfg.axes}
+        point = {a: bl.value_of(a) for a in cfg.axes}
         for r, rcr in enumerate(replicate_configs(bl, n)):
             rid = bid if r == 0 else rcr.run_id(engine_version)
             runs.append(PlannedRun(point=point, config=rcr, run_id=rid, role="baseline", replicate=r, point_id=bid))

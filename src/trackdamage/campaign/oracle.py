@@ -39,6 +39,8 @@ def paper_table_run(config: dict[str, Any]) -> dict[str, Any]:
         )
     if str(config.get("wheel", "1R")).upper() != "1R":
         raise InputError(f"Table B1 has the flat on wheel 1R only, got wheel={config.get('wheel')!r}")
+    if config.get("defects"):
+        raise InputError(f"Table B1 has no wheel defects besides the flat, got defects={list(config['defects'])!r}")
     return {
         "Q_kN": row["Q_kN"],
         "T_s": row["T_s"],

@@ -17,6 +17,7 @@ q_RCF`` (Ye et al. 2021, Eqs. 14, 16, 17, 18) relative to the campaign's baselin
 
 from __future__ import annotations
 
+import json
 import math
 from pathlib import Path
 from typing import Any
@@ -39,6 +40,8 @@ R_CF_TABLE_COLUMN = "R_cf_1e-5_per_axle"
 def build_table(plan: list[PlannedRun], store: RunStore, axes: tuple[str, ...]) -> pd.DataFrame:
     """One row per planned run, in plan order; runs not yet in the store have status ``pending``."""
     config_fields = list(axes) + [f for f in RunConfig.model_fields if f not in axes]
+    if not any(run.config.defects for run in plan):  # a table without defects has no defects column (as before it)
+        config_fields.remove("defects")
     rows: list[dict[str, Any]] = []
     summary_keys: list[str] = []
     for run in plan:
@@ -46,7 +49,9 @@ def build_table(plan: list[PlannedRun], store: RunStore, axes: tuple[str, ...]) 
         row: dict[str, Any] = {"run_id": run.run_id, "role": run.role, "replicate": run.replicate,
                                "point_id": run.point_id}
         cfg = run.config.model_dump()
-        row.update({k: cfg[k] for k in config_fields})
+        row.update({k: cfg[k] if k in cfg else run.config.value_of(k) for k in config_fields})
+        if "defects" in row:  # one text cell (CSV, Parquet): the defect list as canonical JSON
+            row["defects"] = json.dumps([d.model_dump() for d in run.config.defects], sort_keys=True)
         if rec is None:
             row["status"] = "pending"
             row["error"] = ""
@@ -99,7 +104,7 @@ def aggregate_replicates(runs: pd.DataFrame, cfg) -> pd.DataFrame:
     """
     from ..config import RunConfig
 
-    config_fields = set(RunConfig.model_fields)
+    config_fields = set(RunConfig.model_fields) | set(cfg.axes)  # axes: also the defect keys "defects.<i>.<param>"
     skip = set(FIRST_COLUMNS) | {"replicate", "point_id", "record_wall_s", "error"} | config_fields
     keys = [c for c in runs.columns if c not in skip]
     rows: list[dict[str, Any]] = []
