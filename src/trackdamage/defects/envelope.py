@@ -37,7 +37,7 @@ from ..errors import InputError
 THETA_POINTS = 2**18
 #: refinement sub-steps on each side of the best grid point (resolution 2π/THETA_POINTS/REFINE)
 REFINE = 64
-#: samples of a local table (as trackdamage.defects.flat.TABLE_POINTS)
+#: samples over the support of a local defect (as trackdamage.defects.flat.TABLE_POINTS over a flat)
 LOCAL_POINTS = 2001
 #: samples of a whole-circumference table (step 2πR/8192: 0.48 mm at R = 0.625 m)
 FULL_POINTS = 8193
@@ -232,9 +232,10 @@ def defect_table(defects: Sequence[Any], wheel_radius: float, *, points: int | N
     """The centre-drop table of one wheel carrying ``defects`` (a sequence of defect objects).
 
     A single defect with a ``centre_drop_table(wheel_radius)`` method gives that (exact) table; otherwise Δr is summed
-    and the generic envelope (:func:`wheel_centre_drop`) is tabulated: over the support of Δr widened by the search
-    window (``points`` samples, default ``LOCAL_POINTS``, zero at both ends) when that stays inside [−π, π), else over
-    [−πR, πR] (default ``FULL_POINTS``, first value == last value). Δr == 0 gives a two-point zero table.
+    and the generic envelope (:func:`wheel_centre_drop`) is tabulated: over the support of Δr widened on each side by
+    the search window (zero at both ends) when that stays inside [−π, π), with the step of ``points`` samples over that
+    span or by default of ``LOCAL_POINTS`` samples over the support itself, on a grid through rolled = 0; else over [−πR, πR] (``points``, default
+    ``FULL_POINTS``, first value == last value). Δr == 0 gives a two-point zero table.
 
     Parameters
     ----------
@@ -266,8 +267,14 @@ def defect_table(defects: Sequence[Any], wheel_radius: float, *, points: int | N
     margin = env.alpha + 2.0 * env.dth
     a, b = arc[0] - margin, arc[1] + margin
     if a > -math.pi and b < math.pi:
-        n = int(points or LOCAL_POINTS)
-        x0, ds = r * a, r * (b - a) / (n - 1)
+        # step: LOCAL_POINTS over the support itself (as WheelFlat over a flat), or ``points`` over the whole span;
+        # the grid holds rolled = 0 (the reference point, where a symmetric defect has its kink, e.g. a bridged flat)
+        width = max(arc[1] - arc[0], env.dth) / (LOCAL_POINTS - 1) if points is None else (b - a) / (int(points) - 1)
+        ds = r * width
+        i_lo, i_hi = int(math.floor(r * a / ds)), int(math.ceil(r * b / ds))
+        if i_lo * ds < -0.5 * period or i_hi * ds > 0.5 * period:
+            i_lo, i_hi = int(math.ceil(r * a / ds)), int(math.floor(r * b / ds))
+        x0, n = i_lo * ds, i_hi - i_lo + 1
         drop = r - env.height((x0 + ds * np.arange(n)) / r)
         drop[0] = drop[-1] = 0.0  # Δr == 0 over the whole window there: exactly 0 already (see the module docstring)
     else:
