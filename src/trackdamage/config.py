@@ -33,7 +33,13 @@ DEFECT_KEY = re.compile(r"^defects\.([0-9]+)\.([A-Za-z_][A-Za-z0-9_]*)$")
 
 
 def check_wheel_name(v: Any) -> str:
-    """A wheel name ("1R", "2l", ...) upper-cased and checked against :data:`WHEEL_NAME`; ValueError otherwise."""
+    """A wheel name upper-cased and checked against :data:`WHEEL_NAME` (ValueError otherwise).
+
+    Parameters
+    ----------
+    v : str
+        Wheelset number and side, e.g. "1R", "2l".
+    """
     w = str(v).strip().upper()
     if not WHEEL_NAME.match(w):
         raise ValueError(f"unknown wheel {w!r}: use a wheelset number and side L or R, e.g. '1R'")
@@ -211,8 +217,14 @@ class RunConfig(InputModel):
         return RunConfig.from_dict(data)
 
     def value_of(self, key: str) -> Any:
-        """The value of a field, or of ``"defects.<i>.<param>"`` (the parameter's factory default when the defect does
-        not set it; None when the run has no defect i or the parameter has no default)."""
+        """The value of a field, or of a defect parameter.
+
+        Parameters
+        ----------
+        key : str
+            A field name, or ``"defects.<i>.<param>"``: the parameter of the i-th defect (user units), its factory
+            default when the defect does not set it, None when the run has no defect i or there is no default.
+        """
         if key in type(self).model_fields:
             return getattr(self, key)
         i, name = _defect_key(key)
@@ -235,7 +247,13 @@ class RunConfig(InputModel):
 
 
 def is_defect_key(key: str) -> bool:
-    """Whether ``key`` (str) is a defect parameter key ``defects.<i>.<param>``."""
+    """Whether a run-config key is a defect parameter key ``defects.<i>.<param>``.
+
+    Parameters
+    ----------
+    key : str
+        The key.
+    """
     return isinstance(key, str) and DEFECT_KEY.match(key) is not None
 
 

@@ -301,3 +301,25 @@ def test_campaign_defect_keys_are_checked(tmp_path, edit, word):
     p.write_text(edit(CAMPAIGN))
     with pytest.raises(InputError, match=word.replace("[", r"\[").replace("]", r"\]")):
         CampaignConfig.from_toml(p)
+
+
+def test_the_docs_worked_example_runs(tmp_path, capsys):
+    import re
+    import tomllib
+    from pathlib import Path
+
+    text = (Path(__file__).parents[2] / "docs" / "_parts" / "defect.md").read_text(encoding="utf-8")
+    python = re.findall(r"```python\n(.*?)```", text, flags=re.S)
+    tomls = re.findall(r"```toml\n(.*?)```", text, flags=re.S)
+    assert len(python) == 1 and len(tomls) == 2
+    try:
+        exec(compile(python[0], "defect.md", "exec"), {})
+        out = capsys.readouterr().out
+        assert "0.972 d" in out and "has no parameter 'length'" in out
+        p = tmp_path / "run.toml"
+        p.write_text(tomls[0])
+        assert RunConfig.from_toml(p).defects[0].kind == "my_flat"
+    finally:
+        unregister_defect("my_flat")
+    cfg = CampaignConfig.from_dict(tomllib.loads(tomls[1]))
+    assert cfg.surrogate_inputs() == ("speed_kmh", "defects.0.amplitude_mm")

@@ -291,8 +291,14 @@ class CampaignConfig(InputModel):
         return self
 
     def is_numeric(self, key: str) -> bool:
-        """Whether the varied input ``key`` (str) is numeric: a numeric RunConfig field, or a defect parameter
-        ``defects.<i>.<param>`` given as a range or as values that are all numbers."""
+        """Whether a varied input is numeric: a numeric RunConfig field, or a defect parameter
+        ``defects.<i>.<param>`` given as a range or as values that are all numbers.
+
+        Parameters
+        ----------
+        key : str
+            The input's key in [vary].
+        """
         if key in NUMERIC_FIELDS:
             return True
         spec = self.vary.get(key)

@@ -45,7 +45,13 @@ _BLOCK = 1_000_000  # array elements per block of the vectorised search
 
 
 def wrap_angle(phi) -> np.ndarray:
-    """Angles ``phi`` (rad, array-like) wrapped into [−π, π) (float array)."""
+    """Angles wrapped into [−π, π).
+
+    Parameters
+    ----------
+    phi : array-like
+        Angles (rad).
+    """
     ph = np.asarray(phi, dtype=float)
     return np.mod(ph + math.pi, 2.0 * math.pi) - math.pi
 
@@ -109,8 +115,14 @@ class DefectTable:
         return float(self.drop.max())
 
     def drop_at(self, rolled) -> np.ndarray:
-        """Centre drop (m) at rolled distance(s) ``rolled`` (m), vectorised, with the kernel's own arithmetic
-        (``trackdamage.solver.kernel_common.interp_periodic``: wrap into [−period/2, period/2), clamp, linear)."""
+        """Centre drop (m), vectorised, with the kernel's own arithmetic
+        (``trackdamage.solver.kernel_common.interp_periodic``: wrap into [−period/2, period/2), clamp, linear).
+
+        Parameters
+        ----------
+        rolled : array-like
+            Rolled distance(s) (m) from the defect's reference point.
+        """
         x = np.asarray(rolled, dtype=float)
         p = self.period
         u = x - p * np.floor((x + 0.5 * p) / p)
@@ -141,7 +153,13 @@ def _evaluate(fn: Callable, theta: np.ndarray) -> np.ndarray:
 
 
 def summed_deviation(defects: Sequence[Any]) -> Callable[[np.ndarray], np.ndarray]:
-    """Δr(φ) (m) of several defects on one wheel: the sum of their ``radius_deviation`` (φ in rad)."""
+    """Δr(φ) (m) of several defects on one wheel: the sum of their ``radius_deviation``.
+
+    Parameters
+    ----------
+    defects : sequence
+        Defect objects (``radius_deviation(phi)``, φ in rad -> Δr in m) or such callables.
+    """
     fns = [_deviation_function(d) for d in defects]
     if len(fns) == 1:
         return fns[0]

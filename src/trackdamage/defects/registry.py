@@ -69,7 +69,13 @@ def register_defect(name: str, factory: Callable[..., Any], *, replace: bool = F
 
 
 def unregister_defect(name: str) -> None:
-    """Remove a registered defect kind ``name`` (str); unknown names raise :class:`InputError`."""
+    """Remove a registered defect kind (e.g. one a test registered).
+
+    Parameters
+    ----------
+    name : str
+        A registered kind; unknown names raise :class:`InputError` listing the registered ones.
+    """
     if name not in _REGISTRY:
         raise InputError(f"unknown defect kind {name!r}; registered: {', '.join(defect_kinds())}")
     del _REGISTRY[name]
@@ -81,7 +87,13 @@ def defect_kinds() -> tuple[str, ...]:
 
 
 def defect_factory(kind: str) -> Callable[..., Any]:
-    """The factory registered as ``kind`` (str); unknown kinds raise :class:`InputError` listing the valid ones."""
+    """The factory registered as ``kind``.
+
+    Parameters
+    ----------
+    kind : str
+        A registered defect kind; unknown kinds raise :class:`InputError` listing the valid ones.
+    """
     try:
         return _REGISTRY[kind]
     except (KeyError, TypeError):
@@ -96,25 +108,52 @@ def _signature(factory: Callable[..., Any], kind: str) -> inspect.Signature:
 
 
 def factory_parameters(kind: str) -> dict[str, inspect.Parameter]:
-    """The user parameters of defect ``kind`` (str): name -> :class:`inspect.Parameter`, without ``wheel_radius``."""
+    """The user parameters of a defect kind: name -> :class:`inspect.Parameter`, without ``wheel_radius``.
+
+    Parameters
+    ----------
+    kind : str
+        A registered defect kind.
+    """
     sig = _signature(defect_factory(kind), kind)
     return {n: p for n, p in sig.parameters.items()
             if n != RADIUS_KEYWORD and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)}
 
 
 def accepts_wheel_radius(kind: str) -> bool:
-    """Whether the factory of ``kind`` (str) names a ``wheel_radius`` parameter (then it receives R in m)."""
+    """Whether the factory of a kind names a ``wheel_radius`` parameter (then it receives R in m).
+
+    Parameters
+    ----------
+    kind : str
+        A registered defect kind.
+    """
     return RADIUS_KEYWORD in _signature(defect_factory(kind), kind).parameters
 
 
 def parameter_default(kind: str, name: str) -> Any:
-    """Default value of parameter ``name`` (str) of defect ``kind`` (str), or None when it has none."""
+    """Default value of a defect parameter (in the parameter's own unit), or None when it has none.
+
+    Parameters
+    ----------
+    kind : str
+        A registered defect kind.
+    name : str
+        One of its parameters (e.g. ``phase_deg``).
+    """
     p = factory_parameters(kind).get(name)
     return None if p is None or p.default is inspect.Parameter.empty else p.default
 
 
 def check_parameters(kind: str, params: dict[str, Any]) -> None:
-    """Check that ``params`` (mapping name -> value) fit the signature of defect ``kind`` (str) without building it.
+    """Check that parameters fit the signature of a defect kind, without building the defect.
+
+    Parameters
+    ----------
+    kind : str
+        A registered defect kind.
+    params : dict
+        Parameter name -> value (user units, e.g. ``amplitude_mm`` in mm).
 
     Raises
     ------
