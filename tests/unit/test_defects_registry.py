@@ -7,6 +7,7 @@ engine's flat before the registry, which a lone built-in flat must reproduce bit
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -323,3 +324,34 @@ def test_the_docs_worked_example_runs(tmp_path, capsys):
         unregister_defect("my_flat")
     cfg = CampaignConfig.from_dict(tomllib.loads(tomls[1]))
     assert cfg.surrogate_inputs() == ("speed_kmh", "defects.0.amplitude_mm")
+
+
+def _polygon_stand_in(config):
+    """A cheap stand-in simulator: smooth outputs of speed and the polygon amplitude (not physics)."""
+    a = config["defects"][0]["amplitude_mm"] if config.get("defects") else 0.0
+    v = config["speed_kmh"]
+    return {"Q_kN": 100.0 + 0.5 * v + 800.0 * a * v / 60, "T_s": 1.0 + a, "T_cf": 1e16 * (1 + 3 * a + v / 90),
+            "Tgamma_J_per_m": 5.0 + 40 * a + v / 30, "R_cf_1e-5_per_axle": 1.0 + a * v / 50, "wheel": "1R"}
+
+
+def test_campaign_table_and_surrogates_take_the_defect_input(tmp_path):
+    from trackdamage.campaign import run_campaign
+    from trackdamage.campaign.report import fit_surrogates
+
+    data = {"base": {"distance_m": 25.0, "defects": [{"kind": "polygon", "wheel": "2L", "order": 20,
+                                                       "amplitude_mm": 0.05}]},
+            "vary": {"speed_kmh": [30, 60, 90], "defects.0.amplitude_mm": [0.0, 0.05, 0.1]},
+            "baseline": {"speed_kmh": 30, "defects.0.amplitude_mm": 0.0},
+            "surrogate": {"modes": ["dace"], "figures": False}}
+    res = run_campaign(CampaignConfig.from_dict(data), tmp_path, executor="serial", run_fn=_polygon_stand_in,
+                       engine_version="test-defects", report=False)
+    t = res.table
+    assert res.n_done == 9 and len(t) == 9  # the baseline (30 km/h, 0 mm) is a grid point
+    assert sorted(set(t["defects.0.amplitude_mm"])) == [0.0, 0.05, 0.1]
+    assert t["defects.0.amplitude_mm"].dtype.kind == "f"
+    row = t[(t["speed_kmh"] == 90) & (t["defects.0.amplitude_mm"] == 0.1)].iloc[0]
+    assert row["Q_kN"] == pytest.approx(_polygon_stand_in({"speed_kmh": 90, "defects": [{"amplitude_mm": 0.1}]})["Q_kN"])
+    assert json.loads(row["defects"])[0]["amplitude_mm"] == 0.1
+    models = fit_surrogates(t, ("speed_kmh", "defects.0.amplitude_mm"), ("q_TS",), mode="dace")
+    assert not isinstance(models["q_TS"], str)
+    assert (tmp_path / "table.csv").read_text().splitlines()[0].count("defects.0.amplitude_mm") == 1
