@@ -47,6 +47,8 @@ TOML (unquoted dotted keys, i.e. nested tables ``defects.0.amplitude_mm = ...``,
     "defects.0.amplitude_mm" = 0.0                      # or: defects = [] (no defect at all)
 
 Such an input is numeric (range, or values that are all numbers) and then is a surrogate input like the fields. A
+whole-number parameter (the polygon's ``order``) needs whole-number levels: give ``values`` or a grid ``step``, since
+a uniform or LHS design picks real numbers in a range (the run then fails its defect check when planned). A
 varied defect parameter must keep a number in the baseline (set it there, e.g. to 0, rather than ``defects = []``),
 since the baseline is a point of the surrogate's table.
 
