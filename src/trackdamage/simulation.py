@@ -38,6 +38,7 @@ import numpy as np
 from .config import RunConfig
 from .contact.nominal import (ContactParameters, contact_resonance_hz, hertz_tangent_stiffness,
                               nominal_contact_parameters)
+from .defects import defect_tables
 from .errors import InputError
 from .params import load_track, load_vehicle
 from .postprocess.dataset import to_dataset
@@ -190,6 +191,9 @@ class Simulation:
                   for w in wdefs]
         torques = _drive_torques(pv, cfg.axle_torque_kNm)
         self.model = model = build_model(variant, bodies + tb, elements + te, wheels, GRAVITY, torques)
+        # the wheel defects (trackdamage.defects: the flat shorthand and config.defects) as wheel-centre drop tables;
+        # InputError for a wheel the vehicle does not have
+        self.defect_tables = defect_tables(cfg, model.wheel_names, R0)
         self.wheel_index = model.wheel_names.index(cfg.wheel)
         cp = self._nominal_contact_and_dt_check()
         self.setup = RunSetup(speed=self.speed, wheel_radius=R0, contact=c, nominal=cp,
@@ -235,14 +239,11 @@ class Simulation:
         self.model.set_layout(tables.s0, tables.ds, tables.rows, s_start, 0.5 * self.settling / V)
 
         L = cfg.flat_length_mm * 1e-3
-        self.flat = flat = WheelFlat(L, R0, cfg.flat_shape)
+        self.flat = WheelFlat(L, R0, cfg.flat_shape)  # the flat shorthand's geometry (its table is in defect_tables)
         self.first_impact_distance = self.settling + math.pi * R0
-        defects = {}
-        if L > 0:
-            defects[self.wheel_index] = _FlatTable(float(flat.table_rolled[0]),
-                                                   float(flat.table_rolled[1] - flat.table_rolled[0]),
-                                                   flat.circumference, flat.table_drop)
-        self.model.set_defects(defects, -self.first_impact_distance, self.settling)
+        names = self.model.wheel_names
+        self.model.set_defects({names.index(w): t for w, t in self.defect_tables.items()},
+                               -self.first_impact_distance, self.settling)
         self.n_steps = int(round(cfg.distance_m / V / self.dt))
 
     # ------------------------------------------------------------------------------------------------------------
@@ -327,14 +328,6 @@ def run_summary(config: RunConfig, model: str | None = None) -> dict:
     """Run one configuration and return its summary dict (deterministic; importable in worker processes).
     ``model``: "full" (engine II) or "vertical" (engine I); default ``config.model``."""
     return Simulation(config, model=model).run().summary
-
-
-@dataclass(frozen=True)
-class _FlatTable:
-    x0: float
-    ds: float
-    period: float
-    drop: np.ndarray
 
 
 __all__ = ["ENGINE_VERSION", "Simulation", "SimulationResult", "run_summary", "ContactParameters",
