@@ -199,7 +199,7 @@ class Simulation:
         self.setup = RunSetup(speed=self.speed, wheel_radius=R0, contact=c, nominal=cp,
                               max_penetration=MAX_PENETRATION, contact_table=tab,
                               rail_crown=rail_crown_offset(pt) if variant.lateral else (0.0, 0.0),
-                              creep_mode=self.creep_mode)
+                              creep_mode=self.creep_mode, gravity=GRAVITY, x_lead=x_lead)
         configure(model, self.setup)
 
     def _nominal_contact_and_dt_check(self) -> ContactParameters:

@@ -37,6 +37,7 @@ class Model:
     tab: np.ndarray         # 4-D contact / creep tables of the variant
     AI: np.ndarray          # (n, k) int64 auxiliary per-body table of the variant
     AF: np.ndarray          # (n, k) float64
+    bodies: list = None     # the Body list (positions, kinds) the model was built from
 
     @property
     def ndof(self) -> int:
@@ -85,7 +86,9 @@ class Model:
             if name in rows:
                 table[i] = rows[name]
         self.layout = np.ascontiguousarray(table)
-        self.set(NIRR=n, IRR_S0=s0, IRR_DS=ds, S_START=s_start, RAMP_T=ramp_time)
+        curved = any(np.any(table[i] != 0.0) for i, name in enumerate(self.variant.layout_rows)
+                     if name in ("curvature", "cant"))
+        self.set(NIRR=n, IRR_S0=s0, IRR_DS=ds, S_START=s_start, RAMP_T=ramp_time, CURVED=1 if curved else 0)
 
     def set_defects(self, tables: dict[int, object], phase: float, active_from: float) -> None:
         """Wheel defect tables (wheel index -> table with ``x0``, ``ds``, ``period`` and ``drop``, e.g.
@@ -164,7 +167,7 @@ def build_model(variant: ModelVariant, bodies: list[Body], elements: list[ForceE
     model = Model(variant, dm, arr, list(wheels), WI, WF, 1.0 / dm.mass_vector(), fext, fgrav,
                   np.zeros(len(variant.floats)), np.zeros(len(variant.ints), dtype=np.int64),
                   np.zeros((len(variant.layout_rows), 2)), np.zeros((1, 2)), np.zeros((1, 1, 1, 2)),
-                  np.zeros((1, 1), dtype=np.int64), np.zeros((1, 1)))
+                  np.zeros((0, 1), dtype=np.int64), np.zeros((0, 1)), list(bodies))
     for w, wheel in enumerate(wheels):
         model.set_wheel(w, SIDE=0 if wheel.side > 0 else 1, XOFF=wheel.xoff, DEF=-1)
         variant.init_wheel(model, w, wheel)

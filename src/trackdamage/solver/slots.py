@@ -101,6 +101,7 @@ COMMON_INTS = table(
     ("NX", "-", "FASTSIM cells along the rolling direction"),
     ("NY", "-", "FASTSIM strips across"),
     ("ELLIPTIC", "-", "1: FASTSIM's elliptical traction bound"),
+    ("CURVED", "-", "1: the layout curves or cants somewhere (the curving terms are evaluated); 0: tangent track"),
 )
 #: per-wheel int columns every variant has (DOF indices into q; -1 where a body lacks an optional DOF)
 COMMON_WHEEL_INTS = table(

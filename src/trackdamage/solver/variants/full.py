@@ -56,6 +56,22 @@ wheelset centre: roll += sigma lever F_z + r_k F_y, yaw += -sigma lever F_x + Mz
 - sigma sin(g - sigma roll_ws) Mz; the rail gets -F_y and -F_z at the contact point: roll_rail += -sigma (e_y + dy_k) F_z + (e_z + dz_k) F_y. Outputs per wheel: Q = sum_k F_z (vertical wheel force),
 Y = -sigma sum_k F_y (lateral force of the wheel on its rail, positive toward the field side: gauge-spreading,
 the EN 14363 sign), Tgamma = sum_k |Fx xi + Fyc eta + Mz phi| (Eq. 5) and the same without the spin term.
+
+Curves and cant (track layout rows ``curvature`` kappa(s), 1/m, + to the left, and ``cant`` c(s), rad, + right rail
+raised; :mod:`trackdamage.track.layout`). The coordinates are those of a frame that follows the track centre line at
+speed V (the standard track-following formulation of curving, e.g. Knothe & Stichel, *Rail Vehicle Dynamics*,
+Springer 2017, ch. 7; Iwnicki (ed.), *Handbook of Railway Vehicle Dynamics*, CRC 2006, ch. 8), canted by c. Each
+body with a y DOF at track position s_b gets the inertial and gravity force of that frame, exactly in the cant angle
+and to first order in kappa::
+
+    vehicle body:  F_y = m (g sin c - V^2 kappa cos c),  F_z = -m (g (cos c - 1) + V^2 kappa sin c),
+                   M_yaw = -I_z V^2 dkappa/ds  (the frame's yaw acceleration)
+    track body (rail, sleeper: at rest in the ground frame): F_y = m g sin c,  F_z = -m g (cos c - 1)
+
+and the creepages use the wheelset's yaw rate in the ground frame, yaw' + V kappa (the outer wheel travels the longer
+path: a centred wheelset in a curve has the longitudinal creepage -sigma kappa lever). The frame's roll acceleration
+in a cant ramp (I_x V^2 d^2c/ds^2) and the curvature of the rails in the contact geometry are neglected. On tangent
+track without cant (slot CURVED = 0) none of this is evaluated.
 """
 
 from __future__ import annotations
@@ -89,6 +105,7 @@ FLOATS = COMMON_FLOATS.extended(*table("P", "NP",
     ("RAIL_EY", "m", "rail crown relative to the rail body's CoG, pair frame: toward the field side"),
     ("RAIL_EZ", "m", "rail crown relative to the rail body's CoG: up"),
     ("C33", "1", "Kalker's spin coefficient C33 for CREEP_ON = 2 (linear creep)"),
+    ("GRAVITY", "m/s^2", "gravitational acceleration (the cant's lateral component)"),
 ).slots)
 INTS = COMMON_INTS.extended(*table("I", "NI",
     ("NTAB", "-", "lateral-shift points of the contact table"),
@@ -115,6 +132,22 @@ TABLE_FIELDS = table(
     ("C23", "1", "Kalker C23"), ("RAIL_DY", "m", "contact point on the rail from its crown, toward the field side"),
     ("RAIL_DZ", "m", "... and up"), ("DLIFT_DPSI", "m/rad", "roll derivative of the lift"),
 )
+#: per-body table of the curving terms (AI int columns, AF float columns; one row per body with a y DOF)
+BODY_INTS = table(
+    "B", "NB",
+    ("Y", "-", "the body's lateral DOF"), ("Z", "-", "its vertical DOF (-1: none)"),
+    ("YAW", "-", "its yaw DOF (-1: none)"),
+    ("VEHICLE", "-", "1 for a vehicle body (centrifugal force), 0 for a track body (at rest in the ground frame)"),
+)
+BODY_FLOATS = table(
+    "BF", "NBF",
+    ("MASS", "kg", "the body's mass"), ("XOFF", "m", "distance of the body behind the leading wheelset"),
+    ("IZ", "kg m^2", "yaw moment of inertia (0 without a yaw DOF)"),
+)
+#: rows of the layout table this variant reads
+LAYOUT_ROWS = ("z_left", "z_right", "y_left", "y_right", "curvature", "cant")
+L_CURV = 4
+L_CANT = 5
 OUTPUTS = table(
     "O", "NOUT",
     ("Q", "N", "vertical wheel force (both contact zones)"),
@@ -132,13 +165,39 @@ OUTPUTS = table(
     ("N", "N", "normal force, both zones"),
 )
 globals().update(FLOATS.constants() | INTS.constants() | WHEEL_INTS.constants() | WHEEL_FLOATS.constants()
-                 | TABLE_FIELDS.constants() | OUTPUTS.constants())
+                 | TABLE_FIELDS.constants() | BODY_INTS.constants() | BODY_FLOATS.constants() | OUTPUTS.constants())
 
 #: a change of C_H by more than this fraction within one table cell is a jump of the contact point between separate
 #: regions of the profiles (one contact per zone), not a smooth variation: no potential gradient is taken across it
 CH_JUMP = 0.1
 STATUS_OK = 0
 STATUS_RANGE = 3
+
+
+@jit
+def curving_forces(t, V, P, IP, irr, AI, AF, acc):
+    """The track-following frame's terms on every body (module docstring, "Curves and cant"), added to ``acc``
+    (generalised forces, before the division by the masses)."""
+    g = P[P_GRAVITY]
+    nirr = IP[I_NIRR]
+    for b in range(AI.shape[0]):
+        sb = P[P_S_START] + V * t - AF[b, BF_XOFF]
+        kap, dkap = interp_uniform(irr[L_CURV], P[P_IRR_S0], P[P_IRR_DS], nirr, sb)
+        cant, _dc = interp_uniform(irr[L_CANT], P[P_IRR_S0], P[P_IRR_DS], nirr, sb)
+        m = AF[b, BF_MASS]
+        sc = math.sin(cant)
+        cc = math.cos(cant)
+        if AI[b, B_VEHICLE] != 0:
+            fy = m * (g * sc - V * V * kap * cc)
+            fz = -m * (g * (cc - 1.0) + V * V * kap * sc)
+            if AI[b, B_YAW] >= 0:
+                acc[AI[b, B_YAW]] -= AF[b, BF_IZ] * V * V * dkap
+        else:
+            fy = m * g * sc
+            fz = -m * g * (cc - 1.0)
+        acc[AI[b, B_Y]] += fy
+        if AI[b, B_Z] >= 0:
+            acc[AI[b, B_Z]] += fz
 
 
 def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr, dtab, tab,
@@ -154,6 +213,9 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         acc[i] = fext[i]
     element_forces(q, v, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, acc)
     V = P[P_V]
+    curved = IP[I_CURVED] != 0
+    if curved:
+        curving_forces(t, V, P, IP, irr, AI, AF, acc)
     R0 = P[P_R0]
     cc = P[P_CC]
     G = P[P_G]
@@ -222,7 +284,11 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         j0, j1, fp, _in_p = grid_cell(tp0, tdp, nroll, psi)
         omega = V / R0 + v[isp]
         yaw = q[iyaw]
-        yaw_rate = v[iyaw]
+        yaw_rate = v[iyaw]  # relative to the track frame
+        yaw_rate_abs = yaw_rate  # in the ground frame: + the track frame's yaw rate V kappa on a curve
+        if curved:
+            kap, _dk = interp_uniform(irr[L_CURV], P[P_IRR_S0], P[P_IRR_DS], nirr, s_tr)
+            yaw_rate_abs = yaw_rate + V * kap
         zW = q[iz] + sig * yk * q[ir]
         vzW = v[iz] + sig * yk * v[ir]
         dgeo = q[irz] + sig * rey * phr + zi - zW - dflat + rho * s
@@ -290,13 +356,13 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
                     fyc = hold[w, k, 1] * sc
                     mz = hold[w, k, 2] * sc
             elif creep_on:
-                vx = V + v[ix] - yaw_rate * sig * lever - omega * rc
+                vx = V + v[ix] - yaw_rate_abs * sig * lever - omega * rc
                 vy = v[iy] + rk * v[ir] - omega * rc * yaw - v[iry] + (rez + rdz) * phr_rate
                 vz = (v[iz] + sig * lever * v[ir] - v[irz] - sig * (rey + rdy) * phr_rate - z_rate
                       + dslope * rolled_rate)
                 xi = vx / V
                 eta = (vy * cg + sig * vz * sg) / V
-                phi = (-sig * omega * sgw + yaw_rate * cg) / V
+                phi = (-sig * omega * sgw + yaw_rate_abs * cg) / V
                 a1, _a, _b = bilinear(tab[k, T_A1], j0, j1, fp, i0, i1, fs)
                 b1, _a, _b = bilinear(tab[k, T_B1], j0, j1, fp, i0, i1, fs)
                 c11, _a, _b = bilinear(tab[k, T_C11], j0, j1, fp, i0, i1, fs)
@@ -396,6 +462,26 @@ def set_contact_table(model, table) -> None:
               NTAB=table.n, NROLL=table.n_roll)
 
 
+#: body kinds of the moving track: at rest in the ground frame (no centrifugal force)
+TRACK_BODY_KINDS = ("rail", "sleeper")
+
+
+def set_body_table(model, x_lead: float) -> None:
+    """The per-body table of the curving terms (:data:`BODY_INTS`, :data:`BODY_FLOATS`) from the model's bodies:
+    every body with a y DOF; ``x_lead`` (m) the leading wheelset's x in the vehicle frame."""
+    dm = model.dofmap
+    rows_i, rows_f = [], []
+    for b in model.bodies:
+        iy = dm.index(b.name, "y")
+        if iy < 0:
+            continue
+        iyaw = dm.index(b.name, "yaw")
+        rows_i.append((iy, dm.index(b.name, "z"), iyaw, 0 if b.kind in TRACK_BODY_KINDS else 1))
+        rows_f.append((b.mass, x_lead - b.position[0], b.generalised_mass("yaw") if iyaw >= 0 else 0.0))
+    model.AI = np.ascontiguousarray(np.array(rows_i, dtype=np.int64).reshape(-1, len(BODY_INTS)))
+    model.AF = np.ascontiguousarray(np.array(rows_f, dtype=float).reshape(-1, len(BODY_FLOATS)))
+
+
 def _init_wheel(model, w: int, wheel) -> None:
     model.set_wheel(w, SIGMA=1.0 if wheel.side > 0 else -1.0)
 
@@ -405,7 +491,9 @@ def _configure(model, setup) -> None:
     c = setup.contact
     set_contact_table(model, setup.contact_table)
     model.set(RAIL_EY=setup.rail_crown[0], RAIL_EZ=setup.rail_crown[1], NX=c["full_fastsim_nx"],
-              NY=c["full_fastsim_ny"], CREEP_ON=1, CREEP_HOLD=CREEP_UPDATE[c["full_creep_update"]])
+              NY=c["full_fastsim_ny"], CREEP_ON=1, CREEP_HOLD=CREEP_UPDATE[c["full_creep_update"]],
+              GRAVITY=setup.gravity)
+    set_body_table(model, setup.x_lead)
 
 
 def exit_cause(model, q, v, t, history, dt, pure_python=False) -> str:
@@ -429,7 +517,7 @@ def _declaration():
                     ("X", "wheelset", "x", True), ("YAW", "wheelset", "yaw", True),
                     ("SPIN", "wheelset", "spin", True), ("RAILY", "rail", "y", True), ("RAILZ", "rail", "z", True),
                     ("RAILROLL", "rail", "roll", False)),
-        layout_rows=("z_left", "z_right", "y_left", "y_right", "curvature", "cant"), hold_zones=2,
+        layout_rows=LAYOUT_ROWS, hold_zones=2,
         configure=_configure, init_wheel=_init_wheel)
 
 
