@@ -129,6 +129,8 @@ class RunConfig(InputModel):
     defects: tuple[DefectSpec, ...] = Field(
         (), description="wheel defects: tables {kind, wheel, **params} of registered kinds (besides the flat shorthand)"
     )
+    layout: str = Field("straight", description="track layout (trackdamage.track.layout): a registered name; "
+                        "'straight' = the paper's tangent track with the run's irregularity")
 
     @field_validator("axle_torque_kNm")
     @classmethod
@@ -142,11 +144,22 @@ class RunConfig(InputModel):
     def _wheel_name(cls, v: str) -> str:
         return check_wheel_name(v)
 
+    @field_validator("layout")
+    @classmethod
+    def _layout_name(cls, v: str) -> str:
+        from .track.layout import get_layout
+
+        get_layout(v)  # InputError naming the registered layouts
+        return v
+
     @model_serializer(mode="wrap")
     def _dump(self, handler):
-        """Without defects the dump is exactly the one before the field existed (run ids, stored records and plans
-        stay as they were); with defects they are a list of plain tables (JSON round-trips unchanged)."""
+        """Without defects (and on the default layout) the dump is exactly the one before those fields existed (run
+        ids, stored records and plans stay as they were); with defects they are a list of plain tables (JSON
+        round-trips unchanged)."""
         data = handler(self)
+        if data.get("layout") == "straight":  # likewise for the default layout
+            data.pop("layout", None)
         if not data.get("defects"):
             data.pop("defects", None)
         else:

@@ -116,15 +116,16 @@ def n_steps(distance_m: float, speed_kmh: float, dt_ms: float) -> float:
     return distance_m / (speed_kmh / 3.6) / (dt_ms * 1e-3)
 
 
-def model_size(config) -> tuple[int, int]:
-    """(number of DOFs, number of wheels) of the run's model, from its bodies alone (no contact table, no track)."""
+def model_size(config, model: str | None = None) -> tuple[int, int]:
+    """(number of DOFs, number of wheels) of the run's model (``model``, default ``config.model``), from its bodies
+    alone (no contact table, no track)."""
     from .params import load_track, load_vehicle
     from .track import build_moving_track
     from .vehicle import build_bobo
 
     from .solver.variants import get_variant
 
-    lateral = get_variant(config.model).lateral
+    lateral = get_variant(model or config.model).lateral
     pv, pt = load_vehicle(config.vehicle), load_track(config.track)
     bodies, _, wdefs = build_bobo(pv, lateral=lateral)
     xw = [w.x for w in wdefs[::2]]
@@ -175,13 +176,16 @@ def check_steps(distance_m: float, speed_kmh: float, dt_ms: float, limit: float 
     return steps
 
 
-def check_run(config, max_steps_: float | None = None, max_memory_gb: float | None = None) -> RunEstimate:
-    """Estimate one run and refuse it (InputError, one line) if its steps or its histories' memory exceed the
-    limits. The step check is arithmetic only; the memory check builds the bodies (milliseconds)."""
+def check_run(config, max_steps_: float | None = None, max_memory_gb: float | None = None,
+              model: str | None = None) -> RunEstimate:
+    """Estimate one run of ``model`` (default ``config.model``) and refuse it (InputError, one line) if its steps or
+    its histories' memory exceed the limits. The step check is arithmetic only; the memory check builds the bodies
+    (milliseconds)."""
+    model = model or config.model
     steps = check_steps(config.distance_m, config.speed_kmh, config.dt_ms, max_steps_)
     check_geometry(config)
-    ndof, nw = model_size(config)
-    nbytes = history_bytes(steps, config.output_every, ndof, nw, config.model)
+    ndof, nw = model_size(config, model)
+    nbytes = history_bytes(steps, config.output_every, ndof, nw, model)
     limit = max_memory_bytes(max_memory_gb)
     if nbytes > limit:
         raise InputError(
@@ -190,7 +194,7 @@ def check_run(config, max_steps_: float | None = None, max_memory_gb: float | No
             f"the limit is {limit / 1e9:.3g} GB ({MEMORY_FRACTION:.0%} of this machine's memory; set "
             f"--max-memory-gb or {ENV_MAX_MEMORY_GB} to raise it, or a larger output_every / shorter distance)")
     sim_s = config.distance_m / (config.speed_kmh / 3.6)
-    return RunEstimate(steps, nbytes, sim_s, wall_seconds(sim_s, config.model, config.dt_ms))
+    return RunEstimate(steps, nbytes, sim_s, wall_seconds(sim_s, model, config.dt_ms))
 
 
 def check_geometry(config) -> None:

@@ -124,7 +124,8 @@ class Simulation:
     max_steps, max_memory_gb : float, optional
         Preflight limits (:mod:`trackdamage.preflight`).
     layout : TrackLayout, optional
-        The track layout (:mod:`trackdamage.track.layout`); default the straight track with the run's irregularity.
+        A track layout object (:mod:`trackdamage.track.layout`); default the run's registered ``config.layout``
+        ("straight": the tangent track with the run's irregularity).
     """
 
     def __init__(self, config: RunConfig, creep_mode: str = "table", model: str | None = None,
@@ -141,8 +142,7 @@ class Simulation:
         self.variant = get_variant(model)
         # preflight (trackdamage.preflight): steps and the histories' memory against their limits, before anything
         # proportional to the distance (irregularity, histories) is allocated
-        self.estimate = check_run(config if model == config.model else config.updated(model=model), max_steps,
-                                  max_memory_gb)
+        self.estimate = check_run(config, max_steps, max_memory_gb, model=model)
         self.model_name = model
         if creep_mode not in ("table", "direct"):
             raise InputError(f"creep_mode must be 'table' or 'direct', got {creep_mode!r}")
@@ -229,7 +229,7 @@ class Simulation:
         s_start = (max(xw) - min(xw)) + 1.0
         length = s_start + cfg.distance_m + 2.0
         if layout is None:
-            layout = get_layout("straight")(cfg, length, IRREGULARITY_DX, self.track["run"]["irregularity_band_m"])
+            layout = get_layout(cfg.layout)(cfg, length, IRREGULARITY_DX, self.track["run"]["irregularity_band_m"])
         self.layout = layout
         self.irregularity = getattr(layout, "track_irregularity", None)
         tables = layout.tables(length, IRREGULARITY_DX)
