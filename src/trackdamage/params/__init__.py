@@ -18,31 +18,9 @@ from ..errors import InputError
 
 __all__ = ["load_vehicle", "load_track", "load_parameter_set", "VEHICLE_SCHEMA", "TRACK_SCHEMA", "available"]
 
-# kind of value: "pos" > 0, "nonneg" >= 0, "real" finite, "int+" integer >= 1, "bool", or a tuple of allowed strings
-VEHICLE_SCHEMA: dict[str, dict[str, Any]] = {
-    "carbody": {"mass": "pos", "roll_inertia": "pos", "pitch_inertia": "pos", "yaw_inertia": "pos",
-                "cg_height": "pos"},
-    "bogie": {"mass": "pos", "roll_inertia": "pos", "pitch_inertia": "pos", "yaw_inertia": "pos",
-              "cg_height": "pos", "pivot_distance": "pos", "wheel_base": "pos"},
-    "wheelset": {"mass": "pos", "roll_inertia": "pos", "spin_inertia": "pos", "yaw_inertia": "pos",
-                 "wheel_radius": "pos", "gauge": "pos", "contact_half_distance": "pos"},
-    "motor": {"mass": "pos", "roll_inertia": "pos", "pitch_inertia": "pos", "yaw_inertia": "pos",
-              "suspension": ("axle_hung", "frame_mounted"), "cg_offset": "nonneg", "nose_offset": "pos",
-              "bearing_stiffness": "pos", "bearing_damping": "nonneg", "nose_stiffness": "pos",
-              "nose_damping": "nonneg", "mount_stiffness": "pos", "mount_damping": "nonneg"},
-    "primary": {"stiffness_x": "pos", "stiffness_y": "pos", "stiffness_z": "pos", "damping_z": "nonneg",
-                "damping_x": "nonneg", "lateral_position": "pos", "height": "pos", "bump_clearance": "pos",
-                "bump_stiffness": "nonneg", "damping_y": "nonneg", "lateral_bump_clearance": "pos",
-                "lateral_bump_stiffness": "nonneg"},
-    "secondary": {"stiffness_x": "pos", "stiffness_y": "pos", "stiffness_z": "pos", "springs_per_side": "int+",
-                  "spring_spacing": "nonneg", "lateral_position": "pos", "height": "pos", "damping_z": "nonneg",
-                  "damping_x": "nonneg", "traction_rod_stiffness": "pos", "traction_rod_damping": "nonneg",
-                  "traction_rod_height": "pos", "bump_clearance": "pos", "bump_stiffness": "nonneg",
-                  "lateral_damping": "nonneg", "lateral_damper_offset": "nonneg", "lateral_damper_height": "pos",
-                  "lateral_bump_clearance": "pos", "lateral_bump_stiffness": "nonneg"},
-    "drive": {"torque": "real"},
-}
-
+# kind of value: "pos" > 0, "nonneg" >= 0, "real" finite, "int+" integer >= 1, "bool", "str" non-empty, "band"
+# [shortest, longest] wavelength, or a tuple of allowed strings. A vehicle's schema belongs to its topology
+# (trackdamage.vehicle.registry; the Bo-Bo's is trackdamage.vehicle.bobo.BOBO_SCHEMA, also VEHICLE_SCHEMA here).
 TRACK_SCHEMA: dict[str, dict[str, Any]] = {
     "rail": {"mass": "pos", "lateral_position": "pos", "cg_depth": "pos", "roll_inertia": "pos"},
     "sleeper": {"mass": "pos", "roll_inertia": "pos"},
@@ -60,6 +38,17 @@ TRACK_SCHEMA: dict[str, dict[str, Any]] = {
 }
 
 _TOP_LEVEL_STRINGS = ("name", "description")
+#: the top-level key of a vehicle parameter set naming its topology (trackdamage.vehicle.registry)
+TOPOLOGY_KEY = "topology"
+
+
+def __getattr__(name: str) -> Any:
+    """``VEHICLE_SCHEMA``: the Bo-Bo locomotive's schema (kept under its former name; imported on first use)."""
+    if name == "VEHICLE_SCHEMA":
+        from ..vehicle.registry import DEFAULT_TOPOLOGY, topology_schema
+
+        return topology_schema(DEFAULT_TOPOLOGY)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def available() -> list[str]:
@@ -124,13 +113,26 @@ def _check_value(label: str, sec: str, key: str, kind: Any, v: Any) -> Any:
 
 
 def load_parameter_set(name_or_path: str | Path, schema: dict[str, dict[str, Any]]) -> dict[str, Any]:
-    """Read and validate a parameter set against ``schema``; return ``{section: {key: value}}`` plus name/description."""
+    """Read and validate a parameter set against ``schema``; return ``{section: {key: value}}`` plus name/description.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A shipped set's name or a TOML file path.
+    schema : dict
+        ``{section: {key: kind}}`` (kinds: comment above :data:`TRACK_SCHEMA`).
+    """
     data, label = _read(name_or_path)
+    return _validate(data, label, schema, name_or_path, _TOP_LEVEL_STRINGS)
+
+
+def _validate(data: dict[str, Any], label: str, schema: dict[str, dict[str, Any]], name_or_path: str | Path,
+              top_level: tuple[str, ...]) -> dict[str, Any]:
     out: dict[str, Any] = {}
     for key in data:
-        if key not in schema and key not in _TOP_LEVEL_STRINGS:
+        if key not in schema and key not in top_level:
             raise InputError(f"{label}: unknown section or key {key!r} (known: {', '.join(schema)})")
-    for k in _TOP_LEVEL_STRINGS:
+    for k in top_level:
         if k in data:
             if not isinstance(data[k], str):
                 raise InputError(f"{label}: {k} must be a string, got {data[k]!r}")
@@ -155,8 +157,29 @@ def load_parameter_set(name_or_path: str | Path, schema: dict[str, dict[str, Any
 
 
 def load_vehicle(name_or_path: str | Path = "ye2021_bobo_locomotive") -> dict[str, Any]:
-    """The vehicle parameter set ``name_or_path`` (shipped name or TOML path), validated (SI units)."""
-    return load_parameter_set(name_or_path, VEHICLE_SCHEMA)
+    """The vehicle parameter set ``name_or_path`` (shipped name or TOML path), validated (SI units).
+
+    The set's top-level ``topology`` key (absent: ``"bobo"``) picks the registered topology whose schema it is checked
+    against (:mod:`trackdamage.vehicle.registry`); the returned dict always carries ``"topology"``.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A shipped set's name (e.g. ``"ye2021_bobo_locomotive"``, ``"example_two_axle_wagon"``) or a TOML file path.
+    """
+    from ..vehicle.registry import DEFAULT_TOPOLOGY, topology_schema
+
+    data, label = _read(name_or_path)
+    topology = data.get(TOPOLOGY_KEY, DEFAULT_TOPOLOGY)
+    if not isinstance(topology, str) or not topology:
+        raise InputError(f"{label}: {TOPOLOGY_KEY} must be a non-empty string, got {topology!r}")
+    try:
+        schema = topology_schema(topology)
+    except InputError as exc:
+        raise InputError(f"{label}: {exc}") from None
+    out = _validate(data, label, schema, name_or_path, _TOP_LEVEL_STRINGS + (TOPOLOGY_KEY,))
+    out[TOPOLOGY_KEY] = topology
+    return out
 
 
 def load_track(name_or_path: str | Path = "ye2021_moving_track") -> dict[str, Any]:

@@ -38,23 +38,39 @@ the motors ``y``; added elements (all along ``"y"``):
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import Any
 
 from ..solver.system import Body, ForceElement
+from .model import SIDES, VehicleModel, WheelDef
+from .registry import register_vehicle_topology
 
-SIDES = (("L", 1.0), ("R", -1.0))  # y positive to the left
+__all__ = ["BOBO_SCHEMA", "WheelDef", "build_bobo", "assemble_bobo", "unsprung_motor_fraction", "vehicle_mass",
+           "wheelset_positions"]
 
-
-@dataclass(frozen=True)
-class WheelDef:
-    """One wheel: name as in the paper (``"1R"``), its wheelset body, lateral position of its contact (m), side."""
-
-    name: str
-    wheelset: str
-    wheelset_number: int
-    side: str
-    y: float
-    x: float  # longitudinal position of the wheelset (vehicle frame, m)
+#: the parameter schema of a Bo-Bo locomotive (format: :func:`trackdamage.params.load_parameter_set`)
+BOBO_SCHEMA: dict[str, dict[str, Any]] = {
+    "carbody": {"mass": "pos", "roll_inertia": "pos", "pitch_inertia": "pos", "yaw_inertia": "pos",
+                "cg_height": "pos"},
+    "bogie": {"mass": "pos", "roll_inertia": "pos", "pitch_inertia": "pos", "yaw_inertia": "pos",
+              "cg_height": "pos", "pivot_distance": "pos", "wheel_base": "pos"},
+    "wheelset": {"mass": "pos", "roll_inertia": "pos", "spin_inertia": "pos", "yaw_inertia": "pos",
+                 "wheel_radius": "pos", "gauge": "pos", "contact_half_distance": "pos"},
+    "motor": {"mass": "pos", "roll_inertia": "pos", "pitch_inertia": "pos", "yaw_inertia": "pos",
+              "suspension": ("axle_hung", "frame_mounted"), "cg_offset": "nonneg", "nose_offset": "pos",
+              "bearing_stiffness": "pos", "bearing_damping": "nonneg", "nose_stiffness": "pos",
+              "nose_damping": "nonneg", "mount_stiffness": "pos", "mount_damping": "nonneg"},
+    "primary": {"stiffness_x": "pos", "stiffness_y": "pos", "stiffness_z": "pos", "damping_z": "nonneg",
+                "damping_x": "nonneg", "lateral_position": "pos", "height": "pos", "bump_clearance": "pos",
+                "bump_stiffness": "nonneg", "damping_y": "nonneg", "lateral_bump_clearance": "pos",
+                "lateral_bump_stiffness": "nonneg"},
+    "secondary": {"stiffness_x": "pos", "stiffness_y": "pos", "stiffness_z": "pos", "springs_per_side": "int+",
+                  "spring_spacing": "nonneg", "lateral_position": "pos", "height": "pos", "damping_z": "nonneg",
+                  "damping_x": "nonneg", "traction_rod_stiffness": "pos", "traction_rod_damping": "nonneg",
+                  "traction_rod_height": "pos", "bump_clearance": "pos", "bump_stiffness": "nonneg",
+                  "lateral_damping": "nonneg", "lateral_damper_offset": "nonneg", "lateral_damper_height": "pos",
+                  "lateral_bump_clearance": "pos", "lateral_bump_stiffness": "nonneg"},
+    "drive": {"torque": "real"},
+}
 
 
 def wheelset_positions(p: dict) -> list[float]:
@@ -208,3 +224,29 @@ def _lateral_elements(p: dict, xw: list[float], bogie_x: list[float], motor_x: l
 def vehicle_mass(p: dict) -> float:
     """Total mass of the locomotive (kg): carbody + 2 bogies + 4 wheelsets + 4 motors (Table A1)."""
     return (p["carbody"]["mass"] + 2 * p["bogie"]["mass"] + 4 * p["wheelset"]["mass"] + 4 * p["motor"]["mass"])
+
+
+def assemble_bobo(p: dict, lateral: bool = False) -> VehicleModel:
+    """The Bo-Bo locomotive as a :class:`~trackdamage.vehicle.model.VehicleModel` (registered as ``"bobo"``).
+
+    Bodies, elements and wheels are :func:`build_bobo`'s, in its order. Each axle's drive torque is reacted by its
+    bogie frame; the static wheel load is :func:`vehicle_mass` g / 8; the unsprung mass per wheel is half the
+    wheelset plus the unsprung share (:func:`unsprung_motor_fraction`) of its motor.
+
+    Parameters
+    ----------
+    p : dict
+        Validated Bo-Bo parameter set (:data:`BOBO_SCHEMA`, SI units).
+    lateral : bool
+        Add the lateral and yaw DOFs and elements of engine II.
+    """
+    bodies, elements, wheels = build_bobo(p, lateral)
+    reaction = {f"wheelset{i + 1}": f"bogie{1 if i < 2 else 2}" for i in range(4)}
+    ws = p["wheelset"]
+    return VehicleModel.from_parts(
+        "bobo", bodies, elements, wheels, reaction_body=reaction, mass=vehicle_mass(p),
+        unsprung_mass_per_wheel=0.5 * (ws["mass"] + unsprung_motor_fraction(p) * p["motor"]["mass"]),
+        wheel_radius=ws["wheel_radius"], gauge=ws["gauge"])
+
+
+register_vehicle_topology("bobo", assemble_bobo, BOBO_SCHEMA)
