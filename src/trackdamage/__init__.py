@@ -14,7 +14,10 @@ The route of the paper's Fig. 8, stage by stage::
 
 Contact geometry and running stability of engine II: ``track_pair`` and ``equivalent_conicity`` (EN 15302),
 ``contact_table`` (the engine's tread/flange tables over lateral shift and relative roll), ``lateral_decay`` and
-``critical_speed`` (hunting on straight track).
+``critical_speed`` (hunting on straight track), ``modal_analysis`` and ``linear_critical_speed`` (linear modes).
+
+Vehicles: ``assemble_vehicle(load_vehicle(name), lateral)`` gives the bodies, suspension elements and wheels of the
+set's registered topology (the Bo-Bo locomotive, a two-axle wagon, ...); ``register_vehicle_topology`` adds one.
 """
 
 from __future__ import annotations
@@ -48,9 +51,11 @@ _LAZY = {
     "track_pair": "trackdamage.contact",
     "equivalent_conicity": "trackdamage.contact",
     "contact_table": "trackdamage.contact.tables",
-    "critical_speed": "trackdamage.solver.stability",
-    "lateral_decay": "trackdamage.solver.stability",
-    "modal_analysis": "trackdamage.solver.modal", "linear_critical_speed": "trackdamage.solver.modal",
+    "critical_speed": "trackdamage.analysis.stability",
+    "lateral_decay": "trackdamage.analysis.stability",
+    "modal_analysis": "trackdamage.analysis.modal", "linear_critical_speed": "trackdamage.analysis.modal",
+    "register_vehicle_topology": "trackdamage.vehicle",
+    "assemble_vehicle": "trackdamage.vehicle",
     "WheelFlat": "trackdamage.defects",
     "make_irregularity": "trackdamage.excitation",
     "CampaignConfig": "trackdamage.campaign",

@@ -43,7 +43,7 @@ def test_bad_input_is_one_error_line_and_a_bad_plot_path_fails_before_computing(
 def test_a_bad_plot_path_is_refused_before_the_model_is_built(tmp_path, monkeypatch, capsys):
     import pytest
 
-    import trackdamage.solver.modal as modal
+    import trackdamage.analysis.modal as modal
     from trackdamage.cli import main
 
     def never(*a, **k):

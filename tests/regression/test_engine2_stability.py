@@ -3,7 +3,7 @@
 References: the issue's requirement (no hunting up to at least 90 km/h); the textbook result that the linear
 critical speed of a bogie vehicle falls as the equivalent conicity rises (Wickens, *Fundamentals of Rail Vehicle
 Dynamics*, 2003, ch. 4; critical speed ~ 1/sqrt(conicity) for the kinematic mode), checked with S1002 on 60E1 (conicity
-0.17 at 3 mm, 0.35 at 1 mm) against 60E2 (0.07). Method: :mod:`trackdamage.solver.stability`.
+0.17 at 3 mm, 0.35 at 1 mm) against 60E2 (0.07). Method: :mod:`trackdamage.analysis.stability`.
 
 Measured (engine-2.2.0, lateral track from the continuous rail): non-linear 228 km/h on 60E2 and 305 km/h on 60E1,
 linear 315 and 251 km/h (`pytest -s -m slow` prints the scans). Measured (engine-2.1.0, rails with roll): the lowest speed at which a 4 mm
@@ -21,7 +21,7 @@ import pytest
 
 from importlib import resources
 
-from trackdamage.solver.stability import critical_speed, lateral_decay
+from trackdamage.analysis.stability import critical_speed, lateral_decay
 
 
 def test_perturbation_dies_out_at_90_kmh():
@@ -42,7 +42,7 @@ def test_critical_speed_above_90_kmh_and_lower_on_the_higher_conicity_rail(tmp_p
     about: engine-2.2.0 measured 315 km/h on 60E2 and 251 km/h on 60E1 linear, but 228 and 305 km/h non-linear (on
     60E1 a near-neutral decay, 0.88-0.98 over 240 m, from 160 to 300 km/h: the finite-amplitude behaviour of that
     pair's contact jump at 0.2 mm, docs/engine.md)."""
-    from trackdamage.solver.modal import linear_critical_speed
+    from trackdamage.analysis.modal import linear_critical_speed
     from trackdamage.config import RunConfig
 
     track_e1 = _track_60e1(tmp_path)

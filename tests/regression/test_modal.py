@@ -1,4 +1,4 @@
-"""Linear modal analysis of engine II (:mod:`trackdamage.solver.modal`) against independent references.
+"""Linear modal analysis of engine II (:mod:`trackdamage.analysis.modal`) against independent references.
 
 * Klingel: a free wheelset rolling slowly, its roll held (so that the lateral shift of both contacts is the
   wheelset's, s = +-y), has the kinematic natural frequency f = V/(2 pi) sqrt(lambda / (r0 e0)) (Klingel 1883;
@@ -30,7 +30,7 @@ from trackdamage.contact.tables import LEVER, RADIUS
 from trackdamage.params import load_vehicle
 from trackdamage.solver import kernel_lateral as KL
 from trackdamage.solver.lateral import static_equilibrium
-from trackdamage.solver.modal import ModalModel, eigenmodes, linearise
+from trackdamage.analysis.modal import ModalModel, eigenmodes, linearise
 from trackdamage.solver.system import stiffness_matrix
 
 from test_engine2_kinematic import R0, _free_wheelset_model

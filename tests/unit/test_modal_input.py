@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from trackdamage.errors import InputError
-from trackdamage.solver.modal import LinearModel, body_kind, linear_critical_speed, modal_analysis
+from trackdamage.analysis.modal import LinearModel, body_kind, linear_critical_speed, modal_analysis
 
 
 @pytest.mark.parametrize("speed", [0.0, -30.0, math.nan, math.inf, "fast"])

@@ -37,9 +37,9 @@ def modes(
     as_json: bool = typer.Option(False, "--json", help="print {speed_kmh, modes: [...]} as JSON"),
 ) -> None:
     """Modes of the full model linearised on straight perfect track at --speed: frequency, damping ratio, dominant
-    body and kind (Kalker's linear creep; trackdamage.solver.modal)."""
+    body and kind (Kalker's linear creep; trackdamage.analysis.modal)."""
     from ..config import RunConfig
-    from ..solver.modal import ModalModel
+    from ..analysis.modal import ModalModel
 
     _positive("--speed", speed)
     _positive("--max-hz", max_hz)

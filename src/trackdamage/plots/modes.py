@@ -1,6 +1,6 @@
 """Root locus of the linear modal analysis (``modes --plot``): damping ratio against speed of the vehicle's modes.
 
-One marker per mode and speed (:func:`trackdamage.solver.modal.ModalModel.modes`), coloured by the dominant body's
+One marker per mode and speed (:func:`trackdamage.analysis.modal.ModalModel.modes`), coloured by the dominant body's
 kind and the mode's kind ("carbody lateral", "bogie yaw", "wheelset lateral", ...); modes are not tracked from one
 speed to the next, so crossing branches stay honest. A damping ratio below zero is a linearly unstable mode.
 """
@@ -35,13 +35,13 @@ def check_figure_path(path) -> Path:
 
 def plot_root_locus(results, path=None, title: str | None = None):
     """Damping ratio against speed of the vehicle-body modes of ``results`` (a list of
-    :class:`trackdamage.solver.modal.ModalResult`); saved to ``path`` if given. Returns the Figure."""
+    :class:`trackdamage.analysis.modal.ModalResult`); saved to ``path`` if given. Returns the Figure."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
-    from ..solver.modal import VEHICLE_KINDS, body_kind
+    from ..analysis.modal import VEHICLE_KINDS, body_kind
     from .maps import save_figure
 
     groups: dict[str, tuple[list, list]] = {}

@@ -20,17 +20,40 @@ import numpy as np
 from ..config import RunConfig
 from ..errors import InputError, SimulationError
 
-__all__ = ["lateral_decay", "critical_speed"]
+__all__ = ["lateral_decay", "critical_speed", "perturbed_bodies"]
 
-BODIES = ("carbody", "bogie1", "bogie2", "wheelset1", "wheelset2", "wheelset3", "wheelset4")
+
+def perturbed_bodies(vehicle: dict) -> tuple[str, ...]:
+    """The bodies a stability study displaces laterally: the lateral model's ``lateral_bodies`` of ``vehicle``.
+
+    Parameters
+    ----------
+    vehicle : dict
+        Validated vehicle parameter set (:func:`trackdamage.params.load_vehicle`).
+    """
+    from ..vehicle import assemble_vehicle
+
+    return assemble_vehicle(vehicle, lateral=True).lateral_bodies
 
 
 def lateral_decay(speed_kmh: float, distance_m: float = 120.0, amplitude: float = 0.004,
                   track: str = "ye2021_moving_track", vehicle: str = "ye2021_bobo_locomotive") -> float:
     """Decay ratio (module docstring) of a lateral perturbation at ``speed_kmh``; a derailment or a wheel leaving
-    the contact table counts as unstable (returns inf)."""
+    the contact table counts as unstable (returns inf).
+
+    Parameters
+    ----------
+    speed_kmh : float
+        Running speed (km/h).
+    distance_m : float
+        Length of the run (m), > 20.
+    amplitude : float
+        Initial lateral displacement of every perturbed body (m).
+    track, vehicle : str
+        Parameter sets (shipped names or TOML paths).
+    """
     from ..simulation import Simulation
-    from . import kernel_lateral as KL
+    from ..solver import kernel_lateral as KL
 
     if not distance_m > 20.0:
         raise InputError(f"distance_m must exceed 20 m, got {distance_m!r}")
@@ -39,7 +62,7 @@ def lateral_decay(speed_kmh: float, distance_m: float = 120.0, amplitude: float 
     sim = Simulation(cfg)
     sim.settling = 0.0  # the perturbation starts at t = 0; the whole run is evaluated
     try:
-        res = sim.run(perturbation={f"{b}.y": amplitude for b in BODIES})
+        res = sim.run(perturbation={f"{b}.y": amplitude for b in perturbed_bodies(sim.vehicle)})
     except SimulationError:
         return float("inf")
     s = res.histories.w[:, 0, KL.O_S]

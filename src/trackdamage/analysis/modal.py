@@ -43,7 +43,7 @@ its ``kind`` the DOF of that body with the largest share (``KIND`` maps DOF name
 
 Linear critical speed: the lowest speed at which some mode has Re lambda > 0 (scan, then bisection,
 :func:`linear_critical_speed`). It is the onset of instability for infinitesimal amplitudes; the non-linear
-:func:`trackdamage.solver.stability.critical_speed` perturbs by 4 mm and sees the finite-amplitude contact geometry
+:func:`trackdamage.analysis.stability.critical_speed` perturbs by 4 mm and sees the finite-amplitude contact geometry
 (contact jumps of the profiles, docs/engine.md), so the two need not agree.
 """
 
@@ -57,7 +57,7 @@ import numpy as np
 
 from ..errors import InputError, SimulationError
 from ..validation import positive
-from . import kernel_lateral as KL
+from ..solver import kernel_lateral as KL
 
 __all__ = ["LinearModel", "Mode", "ModalResult", "linearise", "running_equilibrium", "spin_coefficient",
            "eigenmodes", "modal_analysis", "ModalModel", "linear_critical_speed", "body_kind", "KIND"]
@@ -381,7 +381,7 @@ def linear_critical_speed(lo_kmh: float = 10.0, hi_kmh: float = 800.0, tol_kmh: 
                           config=None, modal: ModalModel | None = None) -> tuple[float, list]:
     """Lowest speed (km/h) in [lo, hi] at which the linear model has a root with Re lambda > 0, and the evaluations
     [(speed, max Re lambda), ...]: speeds lo + k (hi - lo)/n_scan scanned upward to the first unstable one, then
-    bisection to ``tol_kmh`` (as :func:`trackdamage.solver.stability.critical_speed`). InputError, naming the bound,
+    bisection to ``tol_kmh`` (as :func:`trackdamage.analysis.stability.critical_speed`). InputError, naming the bound,
     if lo is already unstable or nothing up to hi is. ``modal``: a built :class:`ModalModel` (else one is built from
     ``config``)."""
     if not (0.0 < lo_kmh < hi_kmh) or int(n_scan) < 1 or not tol_kmh > 0:
