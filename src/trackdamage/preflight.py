@@ -12,7 +12,8 @@ What is estimated:
   steps the decimated state (``ndof`` floats), its time and the per-wheel outputs (full model: ``NOUT`` = 13 floats
   per wheel, vertical model: 4), all float64;
 * **runs** of a campaign: the product of the grid's level counts (counted, not listed) times the replicates, or the
-  ``n`` of a random design, or the adaptive budget.
+  ``n`` of a random design, or the adaptive budget (the campaign's steps and wall time:
+  :func:`trackdamage.campaign.estimate.check_campaign`, one layer up).
 
 Limits (each can be raised: the message says how):
 
@@ -33,7 +34,7 @@ import math
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Iterable
 
 from .errors import InputError
 from .validation import positive
@@ -123,14 +124,13 @@ def model_size(config) -> tuple[int, int]:
     """(number of DOFs, number of wheels) of the run's model, from its bodies alone (no contact table, no track)."""
     from .params import load_track, load_vehicle
     from .track import build_moving_track
-    from .vehicle import build_bobo
+    from .vehicle import assemble_vehicle
 
     lateral = config.model == "full"
     pv, pt = load_vehicle(config.vehicle), load_track(config.track)
-    bodies, _, wdefs = build_bobo(pv, lateral=lateral)
-    xw = [w.x for w in wdefs[::2]]
-    tb, _, _ = build_moving_track(pt, xw, lateral=lateral, **({"rail_crown_y": 0.75} if lateral else {}))
-    return sum(len(b.dofs) for b in bodies + tb), len(wdefs)
+    vm = assemble_vehicle(pv, lateral=lateral)
+    tb, _, _ = build_moving_track(pt, vm.wheelset_x, lateral=lateral, **({"rail_crown_y": 0.75} if lateral else {}))
+    return sum(len(b.dofs) for b in vm.bodies + tb), vm.n_wheels
 
 
 def history_bytes(steps: float, output_every: int, ndof: int, n_wheels: int, model: str = "full") -> float:
@@ -193,19 +193,19 @@ def check_run(config, max_steps_: float | None = None, max_memory_gb: float | No
 def check_geometry(config) -> None:
     """The physical ranges of the run's wheel and track (:mod:`trackdamage.contact.nominal`): wheel radius, static
     wheel load, and a gauge that keeps the centred wheelset's running contact on the tread; InputError otherwise.
-    (Engine II places its wheels at the nominal 1360 mm flange back spacing, :data:`trackdamage.simulation.
+    (Engine II places its wheels at the nominal 1360 mm flange back spacing, :data:`trackdamage.constants.
     FLANGE_BACK_SPACING`.)"""
+    from .constants import FLANGE_BACK_SPACING, GRAVITY
     from .contact.geometry import track_pair
     from .contact.nominal import check_running_contact, check_wheel_load, check_wheel_radius
     from .params import load_track, load_vehicle
-    from .simulation import FLANGE_BACK_SPACING, GRAVITY
-    from .vehicle import vehicle_mass
+    from .vehicle import assemble_vehicle
 
     pv, pt = load_vehicle(config.vehicle), load_track(config.track)
     where = f"vehicle {config.vehicle}"
     try:
         R0 = check_wheel_radius(pv["wheelset"]["wheel_radius"])
-        check_wheel_load(vehicle_mass(pv) * GRAVITY / 8.0)
+        check_wheel_load(assemble_vehicle(pv).static_wheel_load(GRAVITY))
     except InputError as exc:
         raise InputError(f"{where}: {exc}") from None
     c = pt["contact"]
@@ -264,66 +264,3 @@ def check_run_count(n: int, limit: float | None = None, what: str = "the campaig
         raise InputError(f"{what} makes {n:.3g} runs; the limit is {limit:.3g} runs (set --max-runs to raise it, "
                          f"or use a coarser grid step / fewer levels)")
     return n
-
-
-@dataclass(frozen=True)
-class CampaignEstimate:
-    """The preflight estimate of a campaign."""
-
-    runs: int
-    max_steps: float
-    sim_s: float
-    wall_s: float  # over ``workers`` cores
-    workers: int
-
-
-def check_campaign(cfg, workers: int | None = None, max_steps_: float | None = None,
-                   max_runs_: float | None = None, simulate: bool = True) -> CampaignEstimate:
-    """Count a campaign's runs (refused above the run limit before any list is built), then, for a simulated
-    campaign, check every design point's steps against the step limit and estimate the wall time over ``workers``
-    cores (default: all) at :data:`REAL_TIME_FACTOR`."""
-    from .campaign.design import design_points
-
-    n = check_run_count(campaign_run_count(cfg), max_runs_)
-    workers = max(1, workers or os.cpu_count() or 1)
-    if not simulate:
-        return CampaignEstimate(n, 0.0, 0.0, 0.0, workers)
-    base = cfg.base_run().model_dump()
-    kind = cfg.design.kind
-    # grid and list: every point (cheap once counted); random and adaptive designs: the corners and centre of the box
-    points = design_points(cfg) if kind in ("grid", "list") else design_points(cfg, kind="grid-corners")
-    worst, sim_sum, wall_sum = 0.0, 0.0, 0.0
-    for p in points + [dict(cfg.baseline)]:
-        r: dict[str, Any] = {**base, **p}
-        try:
-            d, v, dt = float(r["distance_m"]), float(r["speed_kmh"]), float(r["dt_ms"])
-        except (TypeError, ValueError):
-            continue  # RunConfig validation reports it with the point
-        steps = check_steps(d, v, dt, max_steps_)
-        worst = max(worst, steps)
-        sim = d / (v / 3.6)
-        sim_sum += sim
-        wall_sum += wall_seconds(sim, str(r.get("model", "full")), dt)
-    sim_total, wall_total = sim_sum, wall_sum
-    # the longest run on every worker at once must fit in memory (checked once more by each run)
-    rc = cfg.base_run()
-    ndof, nw = model_size(rc)
-    concurrent = min(workers, n)
-    nbytes = history_bytes(worst, rc.output_every, ndof, nw, rc.model) * concurrent
-    limit = max_memory_bytes()
-    if nbytes > limit:
-        raise InputError(
-            f"the longest run ({worst:.3g} steps) on {concurrent} worker(s) at once stores {nbytes / 1e9:.3g} GB of "
-            f"histories; the limit is {limit / 1e9:.3g} GB ({MEMORY_FRACTION:.0%} of this machine's memory; set "
-            f"{ENV_MAX_MEMORY_GB} to raise it, or use fewer --workers, a larger output_every or a shorter distance)")
-    scale = n / max(len(points) + 1, 1)  # grid, list: the replicates; otherwise the runs over the box points used
-    return CampaignEstimate(n, worst, sim_total * scale, wall_total * scale / workers, workers)
-
-
-def campaign_warning(est: CampaignEstimate) -> str | None:
-    """One line for stderr when the campaign is expected to take more than :data:`WARN_CAMPAIGN_SECONDS`."""
-    if est.wall_s <= WARN_CAMPAIGN_SECONDS:
-        return None
-    return (f"warning: {est.runs} runs, {est.sim_s:.3g} s simulated, expected to take about {est.wall_s / 3600:.1f} h "
-            f"on {est.workers} worker(s) at a conservative real-time factor of "
-            f"{REAL_TIME_FACTOR['full']:g}x (full model) / {REAL_TIME_FACTOR['vertical']:g}x (vertical) per core")

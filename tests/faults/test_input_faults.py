@@ -317,7 +317,8 @@ def test_campaign_max_runs_and_max_steps(tmp_path, monkeypatch, capsys):
 def test_campaign_hour_warning(monkeypatch):
     """63 runs of 5 km at 30-90 km/h: sum of distance / V over the points, at the full model's 2x real time on one
     worker, is hours: one warning line. The 100 m paper grid on 2 workers is minutes: no warning."""
-    from trackdamage.preflight import ENV_MAX_MEMORY_GB, REAL_TIME_FACTOR, campaign_warning, check_campaign
+    from trackdamage.campaign.estimate import campaign_warning, check_campaign
+    from trackdamage.preflight import ENV_MAX_MEMORY_GB, REAL_TIME_FACTOR
 
     monkeypatch.setenv(ENV_MAX_MEMORY_GB, "1e6")  # a 5 km run stores 22 GB: allowed here, only the time matters
 

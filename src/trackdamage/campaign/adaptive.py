@@ -146,7 +146,8 @@ def run_adaptive(
     """The adaptive loop inside :func:`trackdamage.campaign.runner.run_campaign` (design kind ``adaptive``)."""
     from .design import plan_runs
     from .report import ConstantResponse, fit_surrogates, head_mode, index_reasons, noisy_mode, table_with_indices
-    from .runner import execute_plan, finish, write_plan
+    from .execute import execute_plan, finish
+    from .plan import write_plan
     from .table import campaign_tables
 
     inputs = cfg.surrogate_inputs()

@@ -378,7 +378,7 @@ def draw_paper_maps(cfg: CampaignConfig, figdir: Path, models: dict[str, Any], d
 
 def report_from_directory(directory: str | Path) -> dict[str, Any]:
     """Rebuild table, indices and report of an existing campaign directory (``trackdamage campaign report``)."""
-    from .runner import read_verified_folder
+    from .plan import read_verified_folder
     from .store import RunStore
     from .table import campaign_tables, write_runs, write_table
 

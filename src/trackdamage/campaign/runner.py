@@ -29,51 +29,32 @@ and report are moved to ``DIR/previous/<UTC time>/`` and nothing is deleted (the
 from __future__ import annotations
 
 import errno
-import hashlib
 import json
 import os
-import sys
 import time
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
-
-import pandas as pd
 
 from ..errors import InputError
 from . import executors as ex
 from .config import CampaignConfig
-from .design import PlannedRun, plan_runs
-from .progress import Progress
-from .store import (
-    RunStore,
-    StoreError,
-    check_fields,
-    config_hash_error,
-    describe_os_error,
-    move_to_quarantine,
-    quarantined,
-    read_json_file,
-    write_json_atomic,
+from .design import plan_runs
+from .execute import CampaignResult, _note, dispatch, execute_plan, finish, task_of  # noqa: F401 (re-exported)
+from .plan import (  # noqa: F401 (re-exported: the runner's former public names)
+    PLAN_SCHEMA,
+    _differences,
+    _identity_dict,
+    _load_checked,
+    campaign_identity,
+    check_campaign,
+    check_plan,
+    read_campaign,
+    read_campaign_config,
+    read_plan,
+    read_verified_folder,
+    write_plan,
 )
-from .table import campaign_tables, write_runs, write_table
-
-PLAN_SCHEMA = 1
-
-
-@dataclass
-class CampaignResult:
-    directory: Path
-    table: pd.DataFrame
-    n_planned: int
-    n_done: int
-    n_failed: int
-    n_pending: int
-    n_computed: int  # runs computed by this call
-    wall_s: float
-    report: dict[str, Any] | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
-
+from .store import RunStore, StoreError, describe_os_error, move_to_quarantine, quarantined
 
 _HELD_LOCKS: dict[int, Any] = {}  # fd -> open lock file of every campaign lock this process holds
 
@@ -176,186 +157,9 @@ def resolve_workers(workers: int | None) -> int:
     return workers
 
 
-def task_of(run: PlannedRun, engine_version: str) -> dict[str, Any]:
-    return {
-        "run_id": run.run_id,
-        "engine_version": engine_version,
-        "config": run.config.model_dump(),
-        "point": run.point,
-        "role": run.role,
-    }
-
-
-def campaign_identity(cfg: CampaignConfig) -> str:
-    """The hash that says which campaign a folder belongs to: SHA-256 of the validated config (canonical JSON, sorted
-    keys) without ``replicates`` (see the module docstring)."""
-    return hashlib.sha256(json.dumps(_identity_dict(cfg), sort_keys=True).encode()).hexdigest()[:16]
-
-
-def _identity_dict(cfg: CampaignConfig) -> dict[str, Any]:
-    data = cfg.model_dump(mode="json")
-    data.pop("replicates", None)
-    return _numbers_as_floats(data)
-
-
-def _numbers_as_floats(x: Any) -> Any:
-    """Integers as floats (``[30, 60]`` in a TOML and ``--speeds 30,60`` are the same levels, the same runs)."""
-    if isinstance(x, dict):
-        return {k: _numbers_as_floats(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_numbers_as_floats(v) for v in x]
-    if isinstance(x, int) and not isinstance(x, bool):
-        return float(x)
-    return x
-
-
-def _differences(a: Any, b: Any, prefix: str = "") -> list[str]:
-    """Dotted keys where two JSON values differ."""
-    if isinstance(a, dict) and isinstance(b, dict):
-        out = []
-        for k in sorted(set(a) | set(b), key=str):
-            out += _differences(a.get(k), b.get(k), f"{prefix}{k}.")
-        return out
-    return [] if a == b else [prefix.rstrip(".") or "(config)"]
-
-
-def write_plan(directory: Path, cfg: CampaignConfig, plan: list[PlannedRun], engine_version: str) -> None:
-    ident = campaign_identity(cfg)
-    write_json_atomic(
-        directory / "campaign.json",
-        {"schema": PLAN_SCHEMA, "engine_version": engine_version, "campaign_hash": ident,
-         "config": cfg.model_dump(mode="json")},
-    )
-    write_json_atomic(
-        directory / "plan.json",
-        {
-            "schema": PLAN_SCHEMA,
-            "engine_version": engine_version,
-            "campaign_hash": ident,
-            "axes": list(cfg.axes),
-            "grid": cfg.design.kind == "grid",
-            "replicates": cfg.replicates,
-            "baseline_run_id": next(r.run_id for r in plan if r.run_id == cfg.baseline_run().run_id(engine_version)),
-            "runs": [{"run_id": r.run_id, "point": r.point, "role": r.role, "replicate": r.replicate,
-                      "point_id": r.point_id, "config": r.config.model_dump()} for r in plan],
-        },
-    )
-
-
-PLAN_FIELDS = {"schema": (int,), "engine_version": (str,), "runs": (list,)}
-PLAN_OPTIONAL = {"axes": (list,), "grid": (bool,), "replicates": (int,), "baseline_run_id": (str,),
-                 "campaign_hash": (str,)}
-PLAN_RUN_FIELDS = {"run_id": (str,), "point": (dict,), "role": (str,), "config": (dict,)}
-PLAN_RUN_OPTIONAL = {"replicate": (int,), "point_id": (str,)}
-CAMPAIGN_FIELDS = {"schema": (int,), "engine_version": (str,), "config": (dict,)}
-CAMPAIGN_OPTIONAL = {"campaign_hash": (str,)}
-
-
-def check_plan(data: Any) -> tuple[list[PlannedRun] | None, str | None]:
-    """``(runs, None)`` for a valid plan.json content, else ``(None, why)``: fields and types, schema, and every
-    run's config (validated as a RunConfig) hashing with the plan's engine version to its run id."""
-    from ..config import RunConfig
-
-    why = check_fields(data, PLAN_FIELDS, PLAN_OPTIONAL)
-    if why is None and data["schema"] != PLAN_SCHEMA:
-        why = f"schema {data['schema']!r} is not {PLAN_SCHEMA}"
-    if why is not None:
-        return None, why
-    ev = data["engine_version"]
-    runs = []
-    for i, r in enumerate(data["runs"]):
-        why = check_fields(r, PLAN_RUN_FIELDS, PLAN_RUN_OPTIONAL)
-        if why is None and r["role"] not in ("design", "baseline"):
-            why = f"role {r['role']!r} is not design or baseline"
-        if why is None:
-            why = config_hash_error(r["config"], ev, r["run_id"])
-        if why is not None:
-            return None, f"runs[{i}] {why}"
-        runs.append(PlannedRun(point=r["point"], config=RunConfig.from_dict(r["config"]), run_id=r["run_id"],
-                               role=r["role"], replicate=int(r.get("replicate", 0)),
-                               point_id=r.get("point_id") or r["run_id"]))
-    if not runs:
-        return None, "has no runs"
-    bid = data.get("baseline_run_id")
-    if bid is not None and bid not in {r.run_id for r in runs}:
-        return None, f"its baseline_run_id {bid} is not one of its runs"
-    return runs, None
-
-
-def check_campaign(data: Any) -> tuple[CampaignConfig | None, str | None]:
-    """``(config, None)`` for a valid campaign.json content, else ``(None, why)``."""
-    why = check_fields(data, CAMPAIGN_FIELDS, CAMPAIGN_OPTIONAL)
-    if why is None and data["schema"] != PLAN_SCHEMA:
-        why = f"schema {data['schema']!r} is not {PLAN_SCHEMA}"
-    if why is not None:
-        return None, why
-    try:
-        return CampaignConfig.from_dict(data["config"]), None
-    except (InputError, ValueError, TypeError) as exc:
-        return None, f"its config is not a valid campaign: {exc}"
-
-
-def _load_checked(path: Path, check: Callable) -> tuple[Any, Any, str | None]:
-    """``(content, check(content)[0], None)`` for a file that parses and passes ``check``, else ``(.., .., why)``."""
-    data, why = read_json_file(path)
-    if why is not None:
-        return None, None, why
-    checked, why = check(data)
-    return data, checked, why
-
-
-def _recover_hint(directory: Path) -> str:
-    return (f"run the campaign's TOML again into it (`trackdamage campaign run CAMPAIGN.toml --out {directory}`): it "
-            "rebuilds the file, keeps the bad one under quarantine/ and reuses every stored run")
-
-
-def read_plan(directory: str | Path) -> tuple[dict[str, Any], list[PlannedRun]]:
-    """Read and verify ``DIR/plan.json`` (for status and report); :class:`InputError` if it is missing or bad."""
-    d = Path(directory)
-    p = d / "plan.json"
-    if not p.is_file():
-        raise InputError(f"{directory} is not a campaign directory (no plan.json)")
-    data, runs, why = _load_checked(p, check_plan)  # plan.json files from before replicates: no replicate, point_id
-    if why is not None:
-        raise InputError(f"{p}: {why}; {_recover_hint(d)}")
-    return data, runs
-
-
-def read_campaign(directory: str | Path) -> tuple[dict[str, Any], CampaignConfig]:
-    """Read and verify ``DIR/campaign.json``; :class:`InputError` if it is missing or bad."""
-    d = Path(directory)
-    p = d / "campaign.json"
-    if not p.is_file():
-        raise InputError(f"{directory} is not a campaign directory (no campaign.json)")
-    data, cfg, why = _load_checked(p, check_campaign)
-    if why is not None:
-        raise InputError(f"{p}: {why}; {_recover_hint(d)}")
-    return data, cfg
-
-
-def read_campaign_config(directory: str | Path) -> CampaignConfig:
-    return read_campaign(directory)[1]
-
-
-def read_verified_folder(directory: str | Path) -> tuple[CampaignConfig, dict[str, Any], list[PlannedRun]]:
-    """campaign.json and plan.json of a folder, each verified, and consistent (same engine version)."""
-    meta_c, cfg = read_campaign(directory)
-    meta, plan = read_plan(directory)
-    if meta_c["engine_version"] != meta["engine_version"]:
-        raise InputError(
-            f"{Path(directory) / 'plan.json'} is for engine {meta['engine_version']!r} but campaign.json for "
-            f"{meta_c['engine_version']!r}; {_recover_hint(Path(directory))}"
-        )
-    return cfg, meta, plan
-
-
 #: the files of a campaign's outputs that another campaign in the same folder would replace
 OWNED_FILES = ("campaign.json", "plan.json", "runs.csv", "table.csv", "table.parquet", "table.nc", "summary.json",
                "adaptive.json", "models", "figures")
-
-
-def _note(message: str) -> None:
-    print(f"note: {message}", file=sys.stderr, flush=True)
 
 
 def archive_outputs(directory: Path) -> Path | None:
@@ -439,44 +243,6 @@ def claim_directory(directory: Path, cfg: CampaignConfig, engine_version: str, *
     return info
 
 
-def dispatch(
-    tasks: list[dict[str, Any]],
-    store: RunStore,
-    *,
-    executor: str,
-    workers: int,
-    scheduler: str | None,
-    run_fn: Callable | None,
-    progress: Progress,
-    client: Any = None,
-) -> int:
-    """Run ``tasks`` on the chosen executor; the parent writes any record a worker could not. Returns how many ran."""
-    if executor not in ex.EXECUTORS:
-        raise InputError(f"unknown executor {executor!r}: use {', '.join(ex.EXECUTORS)}")
-    store_dir = str(store.root)
-    if not tasks:
-        return 0
-    if executor == "serial":
-        it = ex.run_serial(tasks, store_dir, run_fn)
-    elif executor == "process":
-        it = ex.run_process_pool(tasks, store_dir, run_fn, min(workers, len(tasks)))
-    else:
-        it = ex.run_dask(tasks, store_dir, run_fn, scheduler=scheduler, workers=workers, client=client)
-    n = 0
-    try:
-        for rec in it:
-            written = rec.pop("_written", False)
-            if not written or not store.has(rec["run_id"]):
-                store.write(rec)
-            n += 1
-            progress.update(rec["status"])
-    finally:
-        close = getattr(it, "close", None)
-        if close is not None:
-            close()  # end the executor's generator now (it cancels what is queued), not at garbage collection
-    return n
-
-
 def run_campaign(
     cfg: CampaignConfig,
     out_dir: str | Path,
@@ -553,95 +319,6 @@ def _run_locked(cfg, directory, store, *, executor, workers, scheduler, run_fn, 
             retry_failed=retry_failed, progress=progress, client=client, directory=directory, cfg=cfg,
         )
         return finish(cfg, directory, store, plan, engine_version, n_computed, t0, report=report)
-
-
-def execute_plan(
-    plan: list[PlannedRun],
-    store: RunStore,
-    engine_version: str,
-    *,
-    executor: str,
-    workers: int,
-    scheduler: str | None,
-    run_fn: Callable | None,
-    retry_failed: bool,
-    progress: bool | None,
-    client: Any,
-    directory: Path,
-    cfg: CampaignConfig,
-) -> int:
-    """Dispatch the runs of ``plan`` not yet in the store; on an interrupt, write the table of what exists, re-raise."""
-    stored = {}
-    for r in plan:  # a record that fails verification counts as absent (and goes to quarantine): it runs again
-        rec = store.read(r.run_id) if store.has(r.run_id) else None
-        if rec is not None:
-            stored[r.run_id] = rec["status"]
-    if store.moved:
-        _note(f"{len(store.moved)} run record(s) in {store.runs_dir} failed verification and run again; moved to "
-              f"{store.root / 'quarantine'} (see `trackdamage campaign status {store.root}`)")
-        store.moved.clear()
-    if retry_failed:
-        stored = {k: v for k, v in stored.items() if v != "failed"}
-    todo = [r for r in plan if r.run_id not in stored]
-    bar = Progress(
-        len(plan),
-        already_done=sum(1 for v in stored.values() if v == "done"),
-        already_failed=sum(1 for v in stored.values() if v == "failed"),
-        force=bool(progress),
-    )
-    if progress is False:
-        bar.enabled = False
-    bar.draw()
-    try:
-        return dispatch(
-            [task_of(r, engine_version) for r in todo], store, executor=executor, workers=workers,
-            scheduler=scheduler, run_fn=run_fn, progress=bar, client=client,
-        )
-    except KeyboardInterrupt:
-        bar.close()
-        runs, table = campaign_tables(plan, store, cfg)
-        write_runs(runs, directory)
-        write_table(table, directory, axes=cfg.axes, grid=cfg.design.kind == "grid")
-        raise
-    finally:
-        bar.close()
-
-
-def finish(
-    cfg: CampaignConfig,
-    directory: Path,
-    store: RunStore,
-    plan: list[PlannedRun],
-    engine_version: str,
-    n_computed: int,
-    t0: float,
-    *,
-    report: bool,
-    extra: dict[str, Any] | None = None,
-) -> CampaignResult:
-    """Write the table (with indices) and, if asked, the report; return the result."""
-    from .report import make_report, table_with_indices
-
-    runs, table = campaign_tables(plan, store, cfg)
-    table = table_with_indices(table, cfg, engine_version)
-    write_runs(runs, directory)
-    write_table(table, directory, axes=cfg.axes, grid=cfg.design.kind == "grid")
-    rep = None
-    if report and cfg.surrogate.enabled:
-        rep = make_report(cfg, directory, table, engine_version, extra=extra, runs=runs)
-    counts = runs["status"].value_counts()
-    return CampaignResult(
-        directory=directory,
-        table=table,
-        n_planned=len(plan),
-        n_done=int(counts.get("done", 0)),
-        n_failed=int(counts.get("failed", 0)),
-        n_pending=int(counts.get("pending", 0)),
-        n_computed=n_computed,
-        wall_s=time.perf_counter() - t0,
-        report=rep,
-        extra=dict(extra or {}),
-    )
 
 
 def campaign_status(directory: str | Path) -> dict[str, Any]:

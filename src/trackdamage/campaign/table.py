@@ -225,7 +225,7 @@ def read_table(directory: str | Path) -> pd.DataFrame:
 def read_dataset(directory: str | Path):
     """The campaign table of ``DIR`` as an ``xarray.Dataset`` over the design axes (grids only)."""
     from ..errors import InputError
-    from .runner import read_plan
+    from .plan import read_plan
 
     d = Path(directory)
     axes = tuple(read_plan(d)[0].get("axes") or ())

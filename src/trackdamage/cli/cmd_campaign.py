@@ -158,7 +158,7 @@ def _limits(max_steps: Optional[float], max_runs: Optional[float]):
 def _preflight(cfg, executor: str, workers: Optional[int], simulated: bool) -> None:
     """Count the runs and check every point's steps before the design is built; warn (one stderr line) when the
     campaign will take more than an hour at the conservative real-time factor (:mod:`trackdamage.preflight`)."""
-    from ..preflight import campaign_warning, check_campaign
+    from ..campaign.estimate import campaign_warning, check_campaign
 
     est = check_campaign(cfg, workers=1 if executor == "serial" else workers, simulate=simulated)
     warning = campaign_warning(est)
