@@ -4,6 +4,8 @@
 e.g. ``"ye2021_bobo_locomotive"``) or any TOML file (by path), check it against the schema of this module (every
 required key present, no unknown key, every number finite and in range) and return a plain nested ``dict`` of SI
 floats/ints/strings. Any problem raises :class:`~trackdamage.errors.InputError` naming the file, section and key.
+A vehicle set's schema is that of the topology its top-level ``topology`` key names (absent: ``"bobo"``), registered
+in :mod:`trackdamage.vehicle.registry`.
 """
 
 from __future__ import annotations

@@ -1,5 +1,8 @@
 """The Bo-Bo locomotive of Ye et al. (2021), Section 2.1 / Table A1, as bodies and force elements (data).
 
+Registered as the vehicle topology ``"bobo"`` (:func:`assemble_bobo`, parameter schema :data:`BOBO_SCHEMA`; see
+:mod:`trackdamage.vehicle.registry`), the default of a parameter set that names no topology.
+
 Bodies (vehicle frame, see :mod:`trackdamage.solver.system` for axes and signs):
 
 * ``carbody``: x, z, roll, pitch.
