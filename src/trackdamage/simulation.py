@@ -53,21 +53,19 @@ from .solver.variants.vertical import CREEP_TABLE_EPS_MAX, CREEP_TABLE_POINTS, c
 from .track import build_moving_track
 from .track.layout import TrackLayout, get_layout
 from .track.moving_track import rail_crown_offset
-from .vehicle import build_bobo, unsprung_motor_fraction, vehicle_mass
+from .vehicle import assemble_vehicle
 
 ENGINE_VERSION = "engine-2.2.0"
 #: built-in models: "full" = engine II (lateral dynamics, contact tables, full creep; default), "vertical" = engine I
 MODELS = ("full", "vertical")
 
-GRAVITY = 9.81
+from .constants import FLANGE_BACK_SPACING, GRAVITY  # noqa: E402  (re-exported: simulation.GRAVITY)
 #: runaway penetration limit (m): 2 mm is ~9 MN of Hertz force, far beyond any physical wheel load here
 MAX_PENETRATION = 2.0e-3
 #: minimum number of time steps per period of the wheel-rail contact resonance
 MIN_STEPS_PER_CONTACT_PERIOD = 10
 #: irregularity grid spacing (m)
 IRREGULARITY_DX = 0.05
-#: wheelset flange back spacing (m): 1360 mm, EN 13715 / UIC 510-2 nominal (the contact tables' wheel placement)
-FLANGE_BACK_SPACING = 1.360
 
 
 @dataclass
@@ -92,18 +90,6 @@ def write_netcdf(ds, path) -> str:
     except ImportError:
         ds.to_netcdf(path, engine="scipy")
         return "scipy"
-
-
-def _drive_torques(vehicle: dict, axle_torque_kNm: float | None = None) -> dict:
-    """Traction (> 0) or braking torque on each wheelset, reacted by its bogie: the run's ``axle_torque_kNm`` if
-    given, else the vehicle parameter set's ``[drive] torque``."""
-    T = vehicle["drive"]["torque"] if axle_torque_kNm is None else axle_torque_kNm * 1e3
-    torques: dict = {}
-    if T != 0.0:
-        for i in range(4):
-            torques[f"wheelset{i + 1}"] = T
-            torques[f"wheelset{i + 1}:reaction"] = f"bogie{1 if i < 2 else 2}"
-    return torques
 
 
 class Simulation:
@@ -154,8 +140,11 @@ class Simulation:
         if not (math.isfinite(V) and V > 0):
             raise InputError(f"speed must be > 0 km/h, got {cfg.speed_kmh!r}")
         self.dt = cfg.dt_ms * 1e-3
-        R0 = pv["wheelset"]["wheel_radius"]
+        self.vehicle_model = vm = assemble_vehicle(pv, lateral=self.variant.lateral)
+        R0 = vm.wheel_radius
         self.wheel_radius = R0
+        #: the run's axle torque (N m): ``axle_torque_kNm`` if given, else the vehicle set's ``[drive] torque``
+        self.axle_torque = float(pv["drive"]["torque"] if cfg.axle_torque_kNm is None else cfg.axle_torque_kNm * 1e3)
         L = cfg.flat_length_mm * 1e-3
         if L > 0.25 * 2 * math.pi * R0:
             raise InputError(f"flat length {cfg.flat_length_mm:g} mm exceeds a quarter of the wheel circumference "
@@ -178,18 +167,19 @@ class Simulation:
             from .contact.tables import contact_table
 
             tab = contact_table(c["wheel_profile"], c["rail_profile"], float(c["inclination"]),
-                                float(pv["wheelset"]["gauge"]), FLANGE_BACK_SPACING, float(R0),
+                                float(self.vehicle_model.gauge), FLANGE_BACK_SPACING, float(R0),
                                 float(c["young_modulus"]), float(c["poisson_ratio"]))
             self.contact_table = tab
-        bodies, elements, wdefs = build_bobo(pv, lateral=variant.lateral)
-        xw = [w.x for w in wdefs[::2]]
+        vm = self.vehicle_model
+        bodies, elements, wdefs = list(vm.bodies), list(vm.elements), list(vm.wheels)
+        xw = list(vm.wheelset_x)
         self.wheelset_x = xw
         tb, te, rails = build_moving_track(pt, xw, lateral=variant.lateral,
                                            rail_crown_y=tab.y_crown if tab is not None else None)
         x_lead = max(xw)
         wheels = [WheelSpec(w.name, w.wheelset, rails[w.name], 1.0 if w.y > 0 else -1.0, w.y, x_lead - w.x)
                   for w in wdefs]
-        torques = _drive_torques(pv, cfg.axle_torque_kNm)
+        torques = vm.drive_torques(self.axle_torque)
         self.model = model = build_model(variant, bodies + tb, elements + te, wheels, GRAVITY, torques)
         # the wheel defects (trackdamage.defects: the flat shorthand and config.defects) as wheel-centre drop tables;
         # InputError for a wheel the vehicle does not have
@@ -205,9 +195,10 @@ class Simulation:
     def _nominal_contact_and_dt_check(self) -> ContactParameters:
         """Static wheel load, nominal contact and contact resonance; refuse a dt that cannot resolve the contact."""
         pv, pt, cfg = self.vehicle, self.track, self.config
-        self.static_wheel_load = P0 = vehicle_mass(pv) * GRAVITY / 8.0
-        self.contact = cp = nominal_contact_parameters(pt, self.wheel_radius, pv["wheelset"]["gauge"], P0)
-        m_unsprung = 0.5 * (pv["wheelset"]["mass"] + unsprung_motor_fraction(pv) * pv["motor"]["mass"])
+        vm = self.vehicle_model
+        self.static_wheel_load = P0 = vm.static_wheel_load(GRAVITY)
+        self.contact = cp = nominal_contact_parameters(pt, self.wheel_radius, vm.gauge, P0)
+        m_unsprung = vm.unsprung_mass_per_wheel
         self.contact_resonance = f_c = contact_resonance_hz(hertz_tangent_stiffness(cp.C_H, P0), m_unsprung,
                                                             pt["rail"]["mass"])
         steps = 1.0 / (f_c * self.dt)
@@ -299,28 +290,26 @@ class Simulation:
         found the static equilibrium)."""
         cfg, m = self.config, self.model
         nw = len(m.wheels)
-        torque = self.vehicle["drive"]["torque"] if cfg.axle_torque_kNm is None else cfg.axle_torque_kNm * 1e3
         return RunContext(
             model=self.model_name, config=cfg, wheel_names=list(m.wheel_names),
-            wheelsets=[(i, i + 1) for i in range(0, nw, 2)], wheelset_names=[w.wheelset for w in m.wheels[::2]],
+            wheelsets=list(self.vehicle_model.wheel_pairs), wheelset_names=list(self.vehicle_model.wheelset_names),
             wheel_index=self.wheel_index, healthy_wheel_index=self._healthy_wheel_index(), dt=self.dt,
             speed=self.speed, wheel_radius=self.wheel_radius, settling=self.settling,
-            static_wheel_load=self.static_wheel_load, axle_torque=float(torque), n_steps=self.n_steps,
+            static_wheel_load=self.static_wheel_load, axle_torque=self.axle_torque, n_steps=self.n_steps,
             q_static=self.q_static, dof_labels=m.dofmap.labels(), dof_units=dof_units(d for _, d in m.dofmap.entries),
             gauge_change=self._gauge_change if self.variant.lateral else None, engine_version=ENGINE_VERSION,
             lateral=self.variant.lateral)
 
     def _healthy_wheel_index(self) -> int:
         """The other wheel of the chosen wheel's wheelset."""
-        w = self.wheel_index
-        return w + 1 if w % 2 == 0 else w - 1
+        return self.vehicle_model.other_wheel(self.wheel_index)
 
     def _gauge_change(self, q: np.ndarray) -> np.ndarray:
         """Loaded-gauge change (m, + = wider) at the EN 13848-1 gauge point of every wheelset over the rows of
         ``q`` (:func:`trackdamage.solver.variants.full_diagnostics.dynamic_gauge_change`): shape (rows, wheelsets)."""
         from .solver.variants.full_diagnostics import dynamic_gauge_change
 
-        return np.stack([dynamic_gauge_change(self.model, q, w) for w in range(0, len(self.model.wheel_names), 2)],
+        return np.stack([dynamic_gauge_change(self.model, q, left) for left, _ in self.vehicle_model.wheel_pairs],
                         axis=1)
 
 

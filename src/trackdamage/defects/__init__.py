@@ -3,7 +3,7 @@ wheel-centre drop tables (:mod:`.envelope`), the wheel flat as a wheel-centre tr
 
 from __future__ import annotations
 
-from .builtin import FlatDefect, PolygonDefect
+from .builtin import FlatDefect, PolygonDefect  # importing it registers the built-in kinds (register_defect)
 from .envelope import DefectTable, defect_table, defect_tables, wheel_centre_drop, wheel_defects
 from .flat import (
     SHAPES,

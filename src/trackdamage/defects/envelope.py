@@ -330,7 +330,6 @@ def wheel_defects(config, wheel_names: Sequence[str], wheel_radius) -> dict[str,
     InputError
         ``config.wheel`` or a defect's wheel not in ``wheel_names`` (the message lists the valid names).
     """
-    from .builtin import FlatDefect
     from .registry import make_defect
 
     names = [str(w).strip().upper() for w in wheel_names]
@@ -342,8 +341,8 @@ def wheel_defects(config, wheel_names: Sequence[str], wheel_radius) -> dict[str,
     check(config.wheel, "wheel")
     out: dict[str, list[Any]] = {}
     if config.flat_length_mm > 0.0:
-        out[config.wheel] = [FlatDefect(config.flat_length_mm, config.flat_shape,
-                                        wheel_radius=_radius_of(wheel_radius, config.wheel))]
+        out[config.wheel] = [make_defect("flat", length_mm=config.flat_length_mm, shape=config.flat_shape,
+                                         wheel_radius=_radius_of(wheel_radius, config.wheel))]
     for i, spec in enumerate(getattr(config, "defects", ())):
         check(spec.wheel, f"defects[{i}], kind {spec.kind!r}")
         d = make_defect(spec.kind, wheel_radius=_radius_of(wheel_radius, spec.wheel), **spec.params)

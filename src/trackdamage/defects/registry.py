@@ -225,5 +225,3 @@ def make_defect(kind: str, /, *, wheel_radius: float | None = None, **params: An
         raise InputError(f"defect factory {kind!r} returned {type(defect).__name__}, which has no radius_deviation(phi)")
     return defect
 
-
-from . import builtin as _builtin  # noqa: E402,F401  (registers the built-in kinds through register_defect)

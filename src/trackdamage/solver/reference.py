@@ -23,11 +23,7 @@ def pure_python_kernel(name: str) -> ModuleType:
     name : str
         "stepper", "kernel_common", a built-in variant name ("full", "vertical") or a variant's module path.
     """
-    from .variants import BUILTIN
-
-    module = _SHORT.get(name) or BUILTIN.get(name) or name
-    if not module.startswith("trackdamage.solver.") and "." not in module:
-        raise ValueError(f"unknown kernel {name!r}")
+    module = _SHORT.get(name) or (name if "." in name else f"trackdamage.solver.variants.{name}")
     if module not in _cached:
         spec = importlib.util.find_spec(module)
         if spec is None:
