@@ -309,7 +309,8 @@ def test_the_docs_worked_example_runs(tmp_path, capsys):
     import tomllib
     from pathlib import Path
 
-    text = (Path(__file__).parents[2] / "docs" / "_parts" / "defect.md").read_text(encoding="utf-8")
+    page = (Path(__file__).parents[2] / "docs" / "architecture.md").read_text(encoding="utf-8")
+    text = page.split("## How to add a wheel defect")[1].split("\n## ")[0]  # the defect section
     python = re.findall(r"```python\n(.*?)```", text, flags=re.S)
     tomls = re.findall(r"```toml\n(.*?)```", text, flags=re.S)
     assert len(python) == 1 and len(tomls) == 2

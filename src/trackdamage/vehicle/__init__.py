@@ -3,7 +3,7 @@
 :func:`assemble_vehicle` turns a vehicle parameter set (:func:`trackdamage.params.load_vehicle`) into a
 :class:`VehicleModel`; the topology is named by the set (``topology = "bobo"``, the default, see
 :mod:`trackdamage.vehicle.bobo`; ``"two_axle"``, :mod:`trackdamage.vehicle.two_axle`). A new vehicle type is one module
-calling :func:`register_vehicle_topology` (``docs/_parts/vehicle.md``).
+calling :func:`register_vehicle_topology` (``docs/architecture.md``).
 """
 
 from .model import VehicleModel, WheelDef

@@ -4,7 +4,7 @@ A vehicle parameter TOML names its topology (``topology = "two_axle"``; absent: 
 :func:`trackdamage.params.load_vehicle` validates the file against that topology's schema, and
 :func:`assemble_vehicle` calls its builder to get a :class:`~trackdamage.vehicle.model.VehicleModel`. Adding a vehicle
 is one module that defines a builder and a schema and calls :func:`register_vehicle_topology` (see
-``docs/_parts/vehicle.md``). This module imports nothing from the parameter loader, so the loader may import it.
+``docs/architecture.md``). This module imports nothing from the parameter loader, so the loader may import it.
 """
 
 from __future__ import annotations
