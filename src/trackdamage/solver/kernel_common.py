@@ -17,7 +17,12 @@ from __future__ import annotations
 
 import math
 
+from .slots import COMMON_FLOATS, COMMON_INTS, COMMON_WHEEL_FLOATS, COMMON_WHEEL_INTS
+
 PURE = bool(globals().get("__TRACKDAMAGE_PURE_PYTHON__", False))
+# the common slots (the same indices in every variant: trackdamage.solver.slots)
+globals().update(COMMON_FLOATS.constants() | COMMON_INTS.constants() | COMMON_WHEEL_INTS.constants()
+                 | COMMON_WHEEL_FLOATS.constants())
 
 if PURE:
 
@@ -208,3 +213,27 @@ def interp_periodic(arr, x0, dx, n, period, x):
     window [-period/2, period/2) (clamped to the end values outside the table)."""
     u = x - period * math.floor((x + 0.5 * period) / period)
     return interp_uniform(arr, x0, dx, n, u)
+
+
+@jit
+def ramp_weights(t, P):
+    """Fade-in of the track irregularity over [0, RAMP_T] (the run starts from static equilibrium on perfect
+    track): the weight w(t) = (1 - cos(pi t / RAMP_T)) / 2 and its rate; (1, 0) from RAMP_T on."""
+    if t < P[P_RAMP_T]:
+        return (0.5 * (1.0 - math.cos(math.pi * t / P[P_RAMP_T])),
+                0.5 * math.pi / P[P_RAMP_T] * math.sin(math.pi * t / P[P_RAMP_T]))
+    return 1.0, 0.0
+
+
+@jit
+def wheel_defect(w, t, spin, P, IP, WI, WF, dtab):
+    """Wheel-centre drop (m) of wheel ``w``'s defect and its slope d(drop)/d(rolled) at time t, the wheelset's spin
+    DOF at ``spin`` (rad): rolled = DEF_PHASE + V t + R0 spin on the wheel's periodic table
+    (:mod:`trackdamage.defects`); (0, 0) for a round wheel, before DEF_ON or with the defects off."""
+    idef = WI[w, W_DEF]
+    V = P[P_V]
+    if idef < 0 or IP[I_DEFECTS_ON] == 0 or V * t < P[P_DEF_ON]:
+        return 0.0, 0.0
+    rolled = P[P_DEF_PHASE] + V * t + P[P_R0] * spin
+    return interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N], WF[w, WF_DEF_PERIOD],
+                           rolled)

@@ -91,6 +91,8 @@ jit, fastsim, _common = kernel_toolkit(PURE, __file__)
 element_forces = _common.element_forces
 interp_uniform = _common.interp_uniform
 interp_periodic = _common.interp_periodic
+ramp_weights = _common.ramp_weights
+wheel_defect = _common.wheel_defect
 grid_cell = _common.grid_cell
 bilinear = _common.bilinear
 hermite_roll = _common.hermite_roll
@@ -221,7 +223,6 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
     G = P[P_G]
     mu = P[P_MU]
     nirr = IP[I_NIRR]
-    defects_on = IP[I_DEFECTS_ON] != 0
     ntab = IP[I_NTAB]
     nroll = IP[I_NROLL]
     ts0 = P[P_TAB_S0]
@@ -233,11 +234,7 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
     rez = P[P_RAIL_EZ]
     s_hi = ts0 + (ntab - 1) * tds
     creep_on = IP[I_CREEP_ON] != 0
-    wr = 1.0
-    wr_rate = 0.0
-    if t < P[P_RAMP_T]:
-        wr = 0.5 * (1.0 - math.cos(math.pi * t / P[P_RAMP_T]))
-        wr_rate = 0.5 * math.pi / P[P_RAMP_T] * math.sin(math.pi * t / P[P_RAMP_T])
+    wr, wr_rate = ramp_weights(t, P)
     nw = WI.shape[0]
     for w in range(nw):
         iy = WI[w, W_Y]
@@ -258,14 +255,8 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         y_rate = wr * V * ysl + wr_rate * yi
         zi = wr * zi
         yi = wr * yi
-        dflat = 0.0
-        dslope = 0.0
         rolled_rate = V + R0 * v[isp]
-        idef = WI[w, W_DEF]
-        if idef >= 0 and defects_on and V * t >= P[P_DEF_ON]:
-            rolled = P[P_DEF_PHASE] + V * t + R0 * q[isp]
-            dflat, dslope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N],
-                                            WF[w, WF_DEF_PERIOD], rolled)
+        dflat, dslope = wheel_defect(w, t, q[isp], P, IP, WI, WF, dtab)
         phr = 0.0
         phr_rate = 0.0
         if irr_roll >= 0:

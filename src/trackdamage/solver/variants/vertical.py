@@ -38,6 +38,8 @@ jit, fastsim, _common = kernel_toolkit(PURE, __file__)
 interp_uniform = _common.interp_uniform
 interp_periodic = _common.interp_periodic
 element_forces = _common.element_forces
+ramp_weights = _common.ramp_weights
+wheel_defect = _common.wheel_defect
 
 FLOATS = COMMON_FLOATS.extended(*table("P", "NP",
     ("CH", "N/m^1.5", "Hertz constant of the nominal contact, N = C_H delta^1.5"),
@@ -108,9 +110,9 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
     CH = P[P_CH]
     cc = P[P_CC]
     nirr = IP[I_NIRR]
-    defects_on = IP[I_DEFECTS_ON] != 0
     creep_on = IP[I_CREEP_ON] != 0
     ctab = tab[0, 0, 0]
+    wr, wr_rate = ramp_weights(t, P)
     nw = WI.shape[0]
     for w in range(nw):
         iz = WI[w, W_Z]
@@ -122,22 +124,13 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         s = P[P_S_START] + V * t - WF[w, WF_XOFF]
         r_irr, r_slope = interp_uniform(layout[WI[w, W_SIDE]], P[P_IRR_S0], P[P_IRR_DS], nirr, s)
         r_rate = V * r_slope
-        if t < P[P_RAMP_T]:
-            # the irregularity is faded in over the first P_RAMP_T seconds (start from static equilibrium)
-            wr = 0.5 * (1.0 - math.cos(math.pi * t / P[P_RAMP_T]))
-            wr_rate = 0.5 * math.pi / P[P_RAMP_T] * math.sin(math.pi * t / P[P_RAMP_T])
+        if t < P[P_RAMP_T]:  # the irregularity fades in (start from static equilibrium)
             r_rate = wr * r_rate + wr_rate * r_irr
             r_irr = wr * r_irr
         zw = q[iz] + y * q[ir]
         vzw = v[iz] + y * v[ir]
-        dflat = 0.0
-        dslope = 0.0
         rolled_rate = V + R0 * v[isp]
-        idef = WI[w, W_DEF]
-        if idef >= 0 and defects_on and V * t >= P[P_DEF_ON]:
-            rolled = P[P_DEF_PHASE] + V * t + R0 * q[isp]
-            dflat, dslope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N],
-                                            WF[w, WF_DEF_PERIOD], rolled)
+        dflat, dslope = wheel_defect(w, t, q[isp], P, IP, WI, WF, dtab)
         delta = q[irl] + r_irr - zw - dflat
         ddelta = v[irl] + r_rate - vzw - dslope * rolled_rate
         N = 0.0
