@@ -43,15 +43,15 @@ def test_traction_torque_creep_force_and_creepage(tmp_path):
     J, R = 573.0, 0.625
     Fx_ref = T / (2 * R + 8 * J / (M * R))
     w = sim.wheel_index
-    assert h.Fx[n:, w].mean() == pytest.approx(Fx_ref, rel=2e-3)
+    assert h.output("Fx")[n:, w].mean() == pytest.approx(Fx_ref, rel=2e-3)
     cp = sim.contact
-    N = h.N[n:, w].mean()
+    N = h.output("Q")[n:, w].mean()
     s = (N / cp.N0) ** (1 / 3)
     a, b = cp.a0 * s, cp.b0 * s
     xi_ref = brentq(lambda x: fastsim_py(a, b, N, x, 0, 0, 0.35, cp.G, cp.C11, cp.C22, cp.C23, 10, 10, True)[0] - Fx_ref,
                     -0.05, 0.0)
     assert xi_ref < 0  # traction: the wheel turns faster than it rolls
-    assert h.xi[n:, w].mean() == pytest.approx(xi_ref, rel=5e-3)
+    assert h.output("xi")[n:, w].mean() == pytest.approx(xi_ref, rel=5e-3)
     assert res.dataset["tgamma"].values[n:, w].mean() == pytest.approx(abs(Fx_ref * xi_ref), rel=1e-2)
 
 
