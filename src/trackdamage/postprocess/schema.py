@@ -93,8 +93,8 @@ SUMMARY_SCHEMA: tuple[SummaryKey, ...] = (
     _k("Q_static_kN", "kN", "mean vertical force of the wheel with the flat", f"{_REV} the per-revolution mean of Q",
        ci95=True),
     _k("T_s", "N^1.21", "simplified track settlement of Q (Q in N)",
-       "Ye et al. 2021, Eq. 3: T_s = Q^1.21 ln N with N = 4 axle passes (the natural logarithm reproduces Table B1); "
-       "_ci95 by first-order propagation of Q's (JCGM 100:2008, Eq. 10)", ci95=True),
+       "Ye et al. 2021, Eq. 3: T_s = Q^1.21 ln N with N the vehicle's axle passes (4 for the Bo-Bo; the natural "
+       "logarithm reproduces Table B1); _ci95 by first-order propagation of Q's (JCGM 100:2008, Eq. 10)", ci95=True),
     _k("T_cf", "N^3 per wheel revolution", "track component fatigue per wheel revolution",
        f"Ye et al. 2021, Eq. 4 (UIC/ORE): {_REV} (A_i^2 + Y_qst^2)^1.5, one load cycle per revolution at its peak A_i "
        "(N), with the wheel's Y_qst (0 in the vertical model); engine-2.1.0 summed over the record", ci95=True),

@@ -34,7 +34,8 @@ from .histories import Histories, RunContext
 WINDOW_TOL = 1e-9
 #: length of the EN 14363 sliding means (m)
 SLIDING_WINDOW_M = 2.0
-#: axle passes of one locomotive in the simplified settlement (Ye et al. 2021, Eq. 3, as Table B1)
+#: axle passes of the paper's locomotive in the simplified settlement (Ye et al. 2021, Eq. 3, as Table B1); a run
+#: uses its own vehicle's number of wheelsets (ctx.wheelsets), which is this for the Bo-Bo
 SETTLEMENT_AXLE_PASSES = 4
 
 
@@ -71,7 +72,7 @@ def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
     Qw, Yw = h.recorded("Q")[keep, w], h.recorded("Y")[keep, w]  # contiguous series of the evaluated wheel
     Y_qst = quasi_static_value(Yw, ctx.dt)
     out: dict = {"model": ctx.model}
-    out.update(peak_force_damage(t, Qw, h.recorded("Q")[keep, w_h], period, Y_qst))
+    out.update(peak_force_damage(t, Qw, h.recorded("Q")[keep, w_h], period, Y_qst, len(ctx.wheelsets)))
     out.update(lateral_force_values(t, Qw, Yw, period, Y_qst, ctx))
     out.update(wear_and_rcf(t, h.recorded("tgamma")[keep, w], h.recorded("tgamma_nospin")[keep, w], period))
     out.update(running_safety(h, ctx, Q, Y))
@@ -88,7 +89,8 @@ def vertical_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict
     t, period, keep = evaluation_window(h, ctx)
     Q = h.recorded("Q")
     out: dict = {"model": ctx.model}
-    out.update(peak_force_damage(t, Q[keep, ctx.wheel_index], Q[keep, ctx.healthy_wheel_index], period, 0.0))
+    out.update(peak_force_damage(t, Q[keep, ctx.wheel_index], Q[keep, ctx.healthy_wheel_index], period, 0.0,
+                                 len(ctx.wheelsets)))
     out.update(wear_and_rcf(t, h.recorded("tgamma")[keep, ctx.wheel_index], None, period))
     out["healthy_wheel"] = ctx.healthy_wheel
     out.update(run_inputs(ctx, wall_s))
@@ -141,7 +143,7 @@ def mean_with_ci95(out: dict, key: str, per_revolution) -> None:
     out[f"{key}_ci95"] = half
 
 
-def peak_force_damage(t, Qw, Qh, period: float, Y_qst: float) -> dict:
+def peak_force_damage(t, Qw, Qh, period: float, Y_qst: float, axle_passes: int = SETTLEMENT_AXLE_PASSES) -> dict:
     """Q (Ye et al. 2021, Eq. 15), T_s (Eq. 3) and T_cf (Eq. 4 per wheel revolution) with their 95 % half-widths,
     and the number of complete revolutions ``k_rotations``.
 
@@ -155,6 +157,8 @@ def peak_force_damage(t, Qw, Qh, period: float, Y_qst: float) -> dict:
         Wheel revolution period (s).
     Y_qst : float
         Quasi-static lateral force of the evaluated wheel (N; 0 in the vertical model).
+    axle_passes : int
+        Load cycles N of one vehicle passage in Eq. 3: its number of wheelsets.
 
     Returns
     -------
@@ -171,8 +175,8 @@ def peak_force_damage(t, Qw, Qh, period: float, Y_qst: float) -> dict:
     mean_with_ci95(out, "Q_healthy_kN", rotation_values(t, Qh, period, "max") / 1e3)
     mean_with_ci95(out, "Q_static_kN", rotation_values(t, Qw, period, "mean") / 1e3)
     Q = out["Q_kN"] * 1e3
-    out["T_s"] = float(simplified_settlement(Q, SETTLEMENT_AXLE_PASSES, log_base=math.e))
-    # T_s = Q^1.21 ln 4 is smooth in Q: first-order propagation of Q's half-width (JCGM 100:2008, Eq. 10)
+    out["T_s"] = float(simplified_settlement(Q, axle_passes, log_base=math.e))
+    # T_s = Q^1.21 ln N is smooth in Q: first-order propagation of Q's half-width (JCGM 100:2008, Eq. 10)
     out["T_s_ci95"] = SETTLEMENT_EXPONENT * out["T_s"] / Q * out["Q_kN_ci95"] * 1e3
     mean_with_ci95(out, "T_cf", np.array([component_fatigue([a], Y_qst) for a in peaks]))
     out["k_rotations"] = int(len(peaks))

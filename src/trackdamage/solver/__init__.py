@@ -7,13 +7,27 @@
 * :mod:`.equilibrium`: the one static-equilibrium solver;
 * :mod:`.stepper`: the one compiled RK4 stepper; :mod:`.integrate`: chunked integration into :class:`Histories`;
 * :mod:`.reference`: the pure-Python twins of the compiled code.
+
+The names below load on first use, so that importing a light submodule (e.g. :mod:`.histories`) does not compile or
+load the kernels.
 """
 
-from .equilibrium import static_equilibrium
-from .histories import Histories
-from .integrate import integrate
-from .model import Model, build_model
-from .system import Body, DofMap, ForceElement, pack_elements, stiffness_matrix
+from __future__ import annotations
 
-__all__ = ["Body", "DofMap", "ForceElement", "Histories", "Model", "build_model", "integrate", "pack_elements",
-           "static_equilibrium", "stiffness_matrix"]
+import importlib
+
+_LAZY = {
+    "static_equilibrium": ".equilibrium", "Histories": ".histories", "integrate": ".integrate", "Model": ".model",
+    "build_model": ".model", "Body": ".system", "DofMap": ".system", "ForceElement": ".system",
+    "pack_elements": ".system", "stiffness_matrix": ".system",
+}
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name: str):
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'trackdamage.solver' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
