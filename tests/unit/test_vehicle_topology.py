@@ -55,7 +55,14 @@ def test_bobo_model_is_build_bobo_unchanged(bobo_params, lateral):
 def test_bobo_topology_is_what_simulation_hard_codes(bobo_params):
     """The values simulation.py derives by hand today (static load mass g / 8, unsprung mass, drive torques by
     bogie, healthy wheel by index parity, the stability study's body list), bit for bit."""
-    from trackdamage.simulation import _drive_torques
+    def _drive_torques(vehicle):  # simulation.py's former hard-coded rule (before the vehicle registry)
+        T = vehicle["drive"]["torque"]
+        torques = {}
+        if T != 0.0:
+            for i in range(4):
+                torques[f"wheelset{i + 1}"] = T
+                torques[f"wheelset{i + 1}:reaction"] = f"bogie{1 if i < 2 else 2}"
+        return torques
 
     p = bobo_params
     vm = assemble_vehicle(p, lateral=True)

@@ -62,7 +62,8 @@ def invalidate_stale_cache(kernel_file: str, dependencies: tuple[str, ...]) -> N
     import pathlib
 
     here = pathlib.Path(kernel_file).resolve()
-    package = next(p for p in here.parents if p.name == "trackdamage")
+    # the package root: the nearest "trackdamage" folder above (variants sit one level deeper than solver/)
+    package = next((p for p in here.parents if p.name == "trackdamage"), here.parent.parent)
     name = here.stem
     cache_dir = here.parent / "__pycache__"
     try:
