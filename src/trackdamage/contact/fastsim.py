@@ -58,7 +58,22 @@ DEFAULT_NY = 16
 
 
 def flexibilities(a: float, b: float, G: float, C11: float, C22: float, C23: float) -> tuple[float, float, float]:
-    """Kalker's FASTSIM flexibilities L1, L2, L3 [m³/N] (Kalker 1982; CONTACT m_hertz.f90 simpflex)."""
+    """Kalker's FASTSIM flexibilities L1, L2, L3 [m³/N] (Kalker 1982; CONTACT m_hertz.f90 simpflex).
+
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the contact ellipse, rolling and lateral [m].
+    G : float
+        Shear modulus [Pa].
+    C11, C22, C23 : float
+        Kalker's creep coefficients [1].
+
+    Returns
+    -------
+    tuple of float
+        L1, L2, L3 [m³/N] (= m/Pa).
+    """
     return (8.0 * a / (3.0 * C11 * G), 8.0 * a / (3.0 * C22 * G), math.pi * a * math.sqrt(a / b) / (4.0 * C23 * G))
 
 
@@ -67,6 +82,26 @@ def linear_kalker(a: float, b: float, xi: float, eta: float, phi: float, G: floa
     """Kalker's linear theory (Kalker 1967/1990): (Fx, Fy, Mz) on the wheel, conventions in the module docstring.
 
     Fx = −G ab C11 ξ;  Fy = −G ab C22 η − G (ab)^1.5 C23 φ;  Mz = G (ab)^1.5 C23 η − G (ab)² C33 φ.
+
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the contact ellipse, rolling and lateral [m].
+    xi, eta : float
+        Longitudinal and lateral creepages [1].
+    phi : float
+        Spin creepage [1/m].
+    G : float
+        Shear modulus [Pa].
+    C11, C22, C23 : float
+        Kalker's creep coefficients [1].
+    C33 : float, optional
+        Kalker's spin-moment coefficient [1].
+
+    Returns
+    -------
+    tuple of float
+        Fx, Fy [N] and Mz [N m] on the wheel.
     """
     c2 = a * b
     c3 = c2 ** 1.5
@@ -81,6 +116,24 @@ def fastsim_linear_limit(a: float, b: float, xi: float, eta: float, phi: float, 
     (a(y) = a√(1 − y²/b²)) over the ellipse gives
     Fx = −(8a²b/3) ξ/L1,  Fy = −(8a²b/3) η/L2 − (πa³b/4) φ/L3,  Mz = (πa³b/4) η/L2 − (8/15) a²b³ φ/L3,
     which for Fx and Fy equals :func:`linear_kalker` by construction of L1, L2, L3.
+
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the contact ellipse, rolling and lateral [m].
+    xi, eta : float
+        Longitudinal and lateral creepages [1].
+    phi : float
+        Spin creepage [1/m].
+    G : float
+        Shear modulus [Pa].
+    C11, C22, C23 : float
+        Kalker's creep coefficients [1].
+
+    Returns
+    -------
+    tuple of float
+        Fx, Fy [N] and Mz [N m] on the wheel.
     """
     L1, L2, L3 = flexibilities(a, b, G, C11, C22, C23)
     Fx = -(8.0 * a * a * b / 3.0) * xi / L1
@@ -99,6 +152,33 @@ def fastsim(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, ny=DEFAU
     """FASTSIM creep forces (Fx, Fy, Mz) on the wheel [N, N, N·m]; compiled (numba), no input checks (hot path).
 
     Conventions and discretisation: module docstring.  Returns zeros when a, b or N are not positive.
+
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the contact ellipse, rolling (x) and lateral (y) [m].
+    N : float
+        Normal load [N].
+    xi, eta : float
+        Longitudinal and lateral creepages [1].
+    phi : float
+        Spin creepage [1/m].
+    mu : float
+        Coefficient of friction [1].
+    G : float
+        Shear modulus [Pa].
+    C11, C22, C23 : float
+        Kalker's creep coefficients for a/b [1].
+    nx, ny : int, optional
+        Number of cells per strip and of strips of the grid [1].
+    elliptic_bound : bool, optional
+        True: traction bound from the elliptical Hertz pressure; False: Kalker's parabolic pressure (module
+        docstring).
+
+    Returns
+    -------
+    tuple of float
+        Fx, Fy [N] and Mz [N m] on the wheel.
     """
     if not (a > 0.0 and b > 0.0 and N > 0.0):
         return 0.0, 0.0, 0.0
@@ -163,7 +243,35 @@ def fastsim(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, ny=DEFAU
 @njit(cache=True)
 def fastsim_many(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, ny=DEFAULT_NY, elliptic_bound=True):
     """:func:`fastsim` for arrays of contacts (e.g. the 8 wheels of a vehicle); all array arguments of equal length,
-    ``G``, ``nx``, ``ny``, ``elliptic_bound`` scalars.  Returns three arrays (Fx, Fy, Mz)."""
+    ``G``, ``nx``, ``ny``, ``elliptic_bound`` scalars.  Returns three arrays (Fx, Fy, Mz).
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray
+        Semi-axes of the contact ellipse, rolling (x) and lateral (y) [m].
+    N : numpy.ndarray
+        Normal load [N].
+    xi, eta : numpy.ndarray
+        Longitudinal and lateral creepages [1].
+    phi : numpy.ndarray
+        Spin creepage [1/m].
+    mu : numpy.ndarray
+        Coefficient of friction [1].
+    G : float
+        Shear modulus [Pa].
+    C11, C22, C23 : numpy.ndarray
+        Kalker's creep coefficients for a/b [1].
+    nx, ny : int, optional
+        Number of cells per strip and of strips of the grid [1].
+    elliptic_bound : bool, optional
+        True: traction bound from the elliptical Hertz pressure; False: Kalker's parabolic pressure (module
+        docstring).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Fx, Fy [N] and Mz [N m] per contact.
+    """
     n = a.shape[0]
     Fx = np.empty(n)
     Fy = np.empty(n)
@@ -178,7 +286,35 @@ def fastsim_many(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, ny=
 
 
 def fastsim_py(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, ny=DEFAULT_NY, elliptic_bound=True):
-    """Pure-Python twin of :func:`fastsim` (same arithmetic, for tests and debugging)."""
+    """Pure-Python twin of :func:`fastsim` (same arithmetic, for tests and debugging).
+
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the contact ellipse, rolling (x) and lateral (y) [m].
+    N : float
+        Normal load [N].
+    xi, eta : float
+        Longitudinal and lateral creepages [1].
+    phi : float
+        Spin creepage [1/m].
+    mu : float
+        Coefficient of friction [1].
+    G : float
+        Shear modulus [Pa].
+    C11, C22, C23 : float
+        Kalker's creep coefficients for a/b [1].
+    nx, ny : int, optional
+        Number of cells per strip and of strips of the grid [1].
+    elliptic_bound : bool, optional
+        True: traction bound from the elliptical Hertz pressure; False: Kalker's parabolic pressure (module
+        docstring).
+
+    Returns
+    -------
+    tuple of float
+        Fx, Fy [N] and Mz [N m] on the wheel.
+    """
     Fx, Fy, Mz, _ = _fastsim_python(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx, ny, elliptic_bound, False)
     return Fx, Fy, Mz
 
@@ -196,6 +332,28 @@ def fastsim_detail(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, n
     step_power = −(dissipation + trailing_energy) holds to round-off for any L1, L2, L3; with equal flexibilities
     step_power → Fx ξ + Fy η + Mz φ as the grid is refined (in steady rolling Tgamma is the frictional power over V: Kalker, Three-dimensional Elastic Bodies in
     Rolling Contact, 1990).
+
+    Parameters
+    ----------
+    a, b : float
+        Semi-axes of the contact ellipse, rolling (x) and lateral (y) [m].
+    N : float
+        Normal load [N].
+    xi, eta : float
+        Longitudinal and lateral creepages [1].
+    phi : float
+        Spin creepage [1/m].
+    mu : float
+        Coefficient of friction [1].
+    G : float
+        Shear modulus [Pa].
+    C11, C22, C23 : float
+        Kalker's creep coefficients for a/b [1].
+    nx, ny : int, optional
+        Number of cells per strip and of strips of the grid [1].
+    elliptic_bound : bool, optional
+        True: traction bound from the elliptical Hertz pressure; False: Kalker's parabolic pressure (module
+        docstring).
     """
     Fx, Fy, Mz, det = _fastsim_python(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx, ny, elliptic_bound, True)
     det.update(Fx=Fx, Fy=Fy, Mz=Mz)

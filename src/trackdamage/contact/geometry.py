@@ -73,7 +73,27 @@ class ContactPoint:
 
 def track_pair(wheel: str = "S1002", rail: str = "60E2", inclination: float = 1 / 40, gauge: float = 1.435,
                flange_back_spacing: float = 1.360, wheel_radius: float = 0.625) -> TrackPair:
-    """Place a built-in wheel and rail as on a track with the given inclination and gauge (module docstring)."""
+    """Place a built-in wheel and rail as on a track with the given inclination and gauge (module docstring).
+
+    Parameters
+    ----------
+    wheel : str, optional
+        Name of the built-in wheel profile.
+    rail : str, optional
+        Name of the built-in rail profile.
+    inclination : float, optional
+        Rail inclination as a slope [1], in [0, 0.1].
+    gauge : float, optional
+        Track gauge [m].
+    flange_back_spacing : float, optional
+        Distance between the flange backs [m].
+    wheel_radius : float, optional
+        Nominal rolling radius at the tape circle [m].
+
+    Returns
+    -------
+    TrackPair
+    """
     wkey, (_, y_wmin, _) = _wheel_entry(wheel)
     rkey, _ = _rail_entry(rail)
     t = finite("inclination", inclination)
@@ -116,7 +136,22 @@ def _rail_track(pair: TrackPair, u):
 
 def vertical_gap(pair: TrackPair, u, shift: float):
     """Vertical gap [m] between wheel and rail above the rail-head point at upright coordinate ``u`` [m] (scalar or
-    array), for a wheelset shifted laterally by ``shift`` [m]; inf where the wheel profile does not reach."""
+    array), for a wheelset shifted laterally by ``shift`` [m]; inf where the wheel profile does not reach.
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    u : float or array_like
+        Upright rail-head coordinate [m].
+    shift : float
+        Lateral wheel shift toward the field side [m].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Vertical gap [m].
+    """
     Y, Z, _, _, _ = _rail_track(pair, u)
     yw = Y - pair.y_tape - shift
     _, (_, ymin, ymax) = _wheel_entry(pair.wheel)
@@ -128,7 +163,21 @@ def vertical_gap(pair: TrackPair, u, shift: float):
 
 def contact_point_at(pair: TrackPair, u: float, shift: float) -> ContactPoint:
     """The :class:`ContactPoint` (positions, rolling radius, contact angle, curvatures) with the rail-head point at
-    upright coordinate ``u`` [m], for a wheelset shifted laterally by ``shift`` [m]."""
+    upright coordinate ``u`` [m], for a wheelset shifted laterally by ``shift`` [m].
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    u : float
+        Upright rail-head coordinate of the contact point [m].
+    shift : float
+        Lateral wheel shift toward the field side [m].
+
+    Returns
+    -------
+    ContactPoint
+    """
     Y, Z, z, d1, d2 = _rail_track(pair, u)
     yw = Y - pair.y_tape - shift
     zw, w1, w2 = wheel_height(pair.wheel, yw)
@@ -141,7 +190,22 @@ def contact_point_at(pair: TrackPair, u: float, shift: float) -> ContactPoint:
 
 
 def gap_function(pair: TrackPair, shift: float = 0.0, n: int = 4001):
-    """Sampled vertical gap (u, gap) over the rail head for a wheelset shifted by ``shift`` [m] (for plots/tests)."""
+    """Sampled vertical gap (u, gap) over the rail head for a wheelset shifted by ``shift`` [m] (for plots/tests).
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    shift : float, optional
+        Lateral wheel shift toward the field side [m].
+    n : int, optional
+        Number of samples over the rail head [1].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Rail-head coordinates u [m] and vertical gaps [m].
+    """
     ue = rail_head_limits(pair.rail)
     u = np.linspace(-ue, ue, int(n))
     return u, vertical_gap(pair, u, shift)
@@ -152,7 +216,24 @@ def refine_gap_minimum(pair: TrackPair, u0: float, du: float, shift: float) -> t
 
     Nested uniform sampling (4 levels of 33 points, each level spanning two steps of the previous one: resolution
     ``du`` / 2^16 ≈ 0.4 nm for a 25 µm rail grid), then the vertex of the parabola through the best sample and its
-    neighbours. Vectorised (a bounded Brent search needs ~12 scalar gap evaluations, 5x the cost)."""
+    neighbours. Vectorised (a bounded Brent search needs ~12 scalar gap evaluations, 5x the cost).
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    u0 : float
+        Rail-head coordinate of the sampled minimum [m].
+    du : float
+        Grid step of the sampling [m].
+    shift : float
+        Lateral wheel shift toward the field side [m].
+
+    Returns
+    -------
+    tuple of float
+        Gap [m] and rail-head coordinate u [m] of the minimum.
+    """
     lo, hi = u0 - du, u0 + du
     for _ in range(4):
         x = np.linspace(lo, hi, 33)
@@ -179,6 +260,22 @@ def contact_points(pair: TrackPair, shift: float = 0.0, two_point_tol: float = 1
     More than one entry means (near) two-point contact, typically tread + flange root.  Minima closer than 1 mm are
     merged; a conformal band (constant gap along an arc, e.g. the S1002 R13 flange root on the 60E1 R13 gauge
     corner) shows up as several points about 1 mm apart.
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    shift : float, optional
+        Lateral wheel shift toward the field side [m].
+    two_point_tol : float, optional
+        Gap tolerance above the global minimum within which a local minimum counts as a contact point [m].
+    n : int, optional
+        Number of samples of the gap over the rail head [1].
+
+    Returns
+    -------
+    list of ContactPoint
+        Best first.
     """
     shift = finite("lateral shift", shift)
     u, g = gap_function(pair, shift, n)
@@ -206,7 +303,19 @@ def contact_points(pair: TrackPair, shift: float = 0.0, two_point_tol: float = 1
 
 
 def contact_point(pair: TrackPair, shift: float = 0.0) -> ContactPoint:
-    """The contact point (global minimum of the vertical gap) for lateral wheelset shift ``shift`` [m]."""
+    """The contact point (global minimum of the vertical gap) for lateral wheelset shift ``shift`` [m].
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    shift : float, optional
+        Lateral wheel shift toward the field side [m].
+
+    Returns
+    -------
+    ContactPoint
+    """
     return contact_points(pair, shift, two_point_tol=0.0)[0]
 
 
@@ -218,6 +327,18 @@ def contact_geometry_table(pair: TrackPair, shifts) -> dict:
     ``rolling_radius_right``, ``rolling_radius_left``, ``delta_r`` (= r_right − r_left), ``contact_angle_right``,
     ``contact_angle_left``, ``kappa_wheel_right``, ``kappa_rail_right``, ``kappa_wheel_left``, ``kappa_rail_left``,
     ``n_points_right``, ``n_points_left`` (number of contact points within 10 µm: >1 flags two-point contact).
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    shifts : array_like
+        Lateral wheelset displacements, positive toward the right [m].
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        The arrays listed above, SI units (counts for ``n_points_*``).
     """
     ys = np.atleast_1d(np.asarray(shifts, dtype=float))
     keys = ["y_wheel", "rolling_radius", "contact_angle", "kappa_wheel", "kappa_rail", "n_points"]
@@ -253,6 +374,24 @@ def equivalent_conicity_from_delta_r(y, delta_r, amplitude: float, e0: float, r0
     diameters) oscillates about its own y0, as EN 15302 prescribes. Where Δr ≡ 0 over the whole excursion there is
     no restoring force, λ → ∞ and tan γe = 0 (the standard tabulates 0 there).
     Validated against the EN 15302 Annex E reference cases (tests/regression/test_en15302_reference.py).
+
+    Parameters
+    ----------
+    y : array_like
+        Lateral wheelset displacements, strictly increasing [m].
+    delta_r : array_like
+        Rolling-radius difference Δr(y) = r_right − r_left [m].
+    amplitude : float
+        Wheelset amplitude ŷ [m].
+    e0 : float
+        Half the distance between the contact points [m].
+    r0 : float
+        Nominal rolling radius [m].
+
+    Returns
+    -------
+    float
+        tan γe [1].
     """
     from scipy.integrate import cumulative_trapezoid
     from scipy.optimize import brentq
@@ -331,7 +470,22 @@ def equivalent_conicity_from_delta_r(y, delta_r, amplitude: float, e0: float, r0
 
 
 def equivalent_conicity(pair: TrackPair, amplitude: float = 0.003, step: float = 1e-4) -> float:
-    """Equivalent conicity (EN 15302 Annex B method) of a symmetric wheelset on ``pair`` at ``amplitude`` [m]."""
+    """Equivalent conicity (EN 15302 Annex B method) of a symmetric wheelset on ``pair`` at ``amplitude`` [m].
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`track_pair`.
+    amplitude : float, optional
+        Wheelset amplitude ŷ [m].
+    step : float, optional
+        Step of the lateral displacement grid of Δr(y) [m].
+
+    Returns
+    -------
+    float
+        tan γe [1].
+    """
     amp = positive("amplitude", amplitude)
     ys = np.arange(0.0, amp + step * 1.5, step)
     r_right = np.array([contact_point(pair, y).rolling_radius for y in ys])

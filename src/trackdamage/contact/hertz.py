@@ -45,14 +45,40 @@ class HertzContact:
 
 
 def shear_modulus(E: float, nu: float) -> float:
-    """G = E / (2 (1 + ν)) [Pa]."""
+    """G = E / (2 (1 + ν)) [Pa].
+
+    Parameters
+    ----------
+    E : float
+        Young's modulus [Pa].
+    nu : float
+        Poisson's ratio [1], in [0, 0.5).
+
+    Returns
+    -------
+    float
+        G [Pa].
+    """
     E = positive("E", E)
     nu = _poisson(nu)
     return E / (2.0 * (1.0 + nu))
 
 
 def combined_modulus(E: float, nu: float) -> float:
-    """E* for two bodies of the same material: 1/E* = 2 (1 - ν²)/E (Johnson 1985 §4.2 notation; equals G/(1-ν) as in CONTACT hzsol)."""
+    """E* for two bodies of the same material: 1/E* = 2 (1 - ν²)/E (Johnson 1985 §4.2 notation; equals G/(1-ν) as in CONTACT hzsol).
+
+    Parameters
+    ----------
+    E : float
+        Young's modulus of both bodies [Pa].
+    nu : float
+        Poisson's ratio [1], in [0, 0.5).
+
+    Returns
+    -------
+    float
+        E* [Pa].
+    """
     E = positive("E", E)
     nu = _poisson(nu)
     return E / (2.0 * (1.0 - nu * nu))
@@ -91,6 +117,22 @@ def hertz_contact(A: float, B: float, N: float, E: float = 2.1e11, nu: float = 0
 
     Johnson (1985) §4.2; CONTACT hzcalc3d.  Both curvatures must be > 0 (for a concave wheel tread B is
     the sum of the convex rail curvature and the negative wheel curvature; it must stay positive).
+
+    Parameters
+    ----------
+    A, B : float
+        Gap coefficients of h = A x² + B y² in the rolling (x) and lateral (y) directions [1/m], both > 0.
+    N : float
+        Normal load [N], > 0.
+    E : float, optional
+        Young's modulus of wheel and rail steel [Pa].
+    nu : float, optional
+        Poisson's ratio [1], in [0, 0.5).
+
+    Returns
+    -------
+    HertzContact
+        Semi-axes, approach, Hertz constant, peak pressure and load (SI units).
     """
     A = positive("combined curvature A", A)
     B = positive("combined curvature B", B)
@@ -116,11 +158,39 @@ def hertz_contact(A: float, B: float, N: float, E: float = 2.1e11, nu: float = 0
 
 
 def hertz_constant(A: float, B: float, E: float = 2.1e11, nu: float = 0.28) -> float:
-    """Hertz constant C_H = N/δ^1.5 [N/m^1.5] for combined curvatures A, B (independent of N; Johnson §4.2)."""
+    """Hertz constant C_H = N/δ^1.5 [N/m^1.5] for combined curvatures A, B (independent of N; Johnson §4.2).
+
+    Parameters
+    ----------
+    A, B : float
+        Gap coefficients (half the combined principal curvatures) in the rolling and lateral directions [1/m].
+    E : float, optional
+        Young's modulus of wheel and rail steel [Pa].
+    nu : float, optional
+        Poisson's ratio [1], in [0, 0.5).
+
+    Returns
+    -------
+    float
+        C_H [N/m^1.5].
+    """
     return hertz_contact(A, B, 1.0e5, E, nu).C_H
 
 
 def hertz_load(delta, C_H: float):
-    """Hertz normal force N = C_H · max(δ, 0)^1.5 [N] for approach δ [m] (array or scalar)."""
+    """Hertz normal force N = C_H · max(δ, 0)^1.5 [N] for approach δ [m] (array or scalar).
+
+    Parameters
+    ----------
+    delta : float or array_like
+        Normal approach δ [m]; negative values (separation) give zero force.
+    C_H : float
+        Hertz constant [N/m^1.5].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Normal force [N].
+    """
     d = np.maximum(np.asarray(delta, dtype=float), 0.0)
     return C_H * d**1.5

@@ -91,6 +91,18 @@ def kalker_coefficients(a_over_b: float, nu: float) -> tuple[float, float, float
     """(C11, C22, C23) for ellipticity a/b (a rolling, b lateral) and Poisson ratio ν (Kalker 1990 Table E.3).
 
     Interpolation and asymptotes exactly as CONTACT ``linrol`` (module docstring).
+
+    Parameters
+    ----------
+    a_over_b : float
+        Ellipticity a/b of the contact ellipse [1] (a rolling, b lateral semi-axis).
+    nu : float
+        Poisson's ratio [1].
+
+    Returns
+    -------
+    tuple of float
+        C11, C22, C23 [1] (dimensionless creep coefficients).
     """
     case, g = _case_g(a_over_b)
     nu = _check_nu(nu)
@@ -112,7 +124,20 @@ def kalker_coefficients(a_over_b: float, nu: float) -> tuple[float, float, float
 
 
 def kalker_c33(a_over_b: float, nu: float) -> float:
-    """Spin-moment coefficient C33 (Kalker's table via OpenVSD, see module docstring); NaN for g < 0.1."""
+    """Spin-moment coefficient C33 (Kalker's table via OpenVSD, see module docstring); NaN for g < 0.1.
+
+    Parameters
+    ----------
+    a_over_b : float
+        Ellipticity a/b of the contact ellipse [1].
+    nu : float
+        Poisson's ratio [1].
+
+    Returns
+    -------
+    float
+        C33 [1], NaN below g = 0.1.
+    """
     case, g = _case_g(a_over_b)
     nu = _check_nu(nu)
     if g < 0.1 - 1e-12:

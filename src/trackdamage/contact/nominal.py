@@ -78,6 +78,32 @@ def nominal_contact(wheel: str = "S1002", rail: str = "60E2", inclination: float
     Geometry: minimum vertical gap of the built-in profiles with the rail inclined by ``inclination`` and placed by
     ``gauge`` (14 mm below the top), wheel tape circle 70 mm outside the flange back, flange backs
     ``flange_back_spacing`` apart.  Hertz: Johnson (1985) §4.2.  Kalker: Table E.3 (CONTACT linrol interpolation).
+
+    Parameters
+    ----------
+    wheel : str, optional
+        Name of the built-in wheel profile.
+    rail : str, optional
+        Name of the built-in rail profile.
+    inclination : float, optional
+        Rail inclination as a slope [1].
+    gauge : float, optional
+        Track gauge [m].
+    wheel_radius : float, optional
+        Nominal rolling radius [m].
+    load : float, optional
+        Static wheel load [N].
+    E : float, optional
+        Young's modulus of wheel and rail steel [Pa].
+    nu : float, optional
+        Poisson's ratio [1], in [0, 0.5).
+    flange_back_spacing : float, optional
+        Distance between the flange backs [m].
+
+    Returns
+    -------
+    NominalContact
+        Contact point, Hertz ellipse and Kalker coefficients (SI units).
     """
     load = check_wheel_load(load)
     check_wheel_radius(wheel_radius)
@@ -101,7 +127,18 @@ def nominal_contact(wheel: str = "S1002", rail: str = "60E2", inclination: float
 
 
 def check_wheel_radius(wheel_radius: float) -> float:
-    """The nominal wheel radius (m) if it lies in :data:`WHEEL_RADIUS_RANGE`, else InputError with the range."""
+    """The nominal wheel radius (m) if it lies in :data:`WHEEL_RADIUS_RANGE`, else InputError with the range.
+
+    Parameters
+    ----------
+    wheel_radius : float
+        Nominal wheel radius [m].
+
+    Returns
+    -------
+    float
+        The radius [m].
+    """
     r = positive("wheel radius", wheel_radius)
     lo, hi = WHEEL_RADIUS_RANGE
     if not lo <= r <= hi:
@@ -111,7 +148,18 @@ def check_wheel_radius(wheel_radius: float) -> float:
 
 
 def check_wheel_load(load: float) -> float:
-    """The static wheel load (N) if it is > 0 and at most :data:`MAX_WHEEL_LOAD`, else InputError with the range."""
+    """The static wheel load (N) if it is > 0 and at most :data:`MAX_WHEEL_LOAD`, else InputError with the range.
+
+    Parameters
+    ----------
+    load : float
+        Static wheel load [N].
+
+    Returns
+    -------
+    float
+        The load [N].
+    """
     q = positive("load", load)
     if q > MAX_WHEEL_LOAD:
         raise InputError(f"wheel load {q / 1e3:.4g} kN is beyond any railway wheel: the range is 0-"
@@ -122,7 +170,18 @@ def check_wheel_load(load: float) -> float:
 def check_running_contact(pair):
     """The centred wheelset's contact point if it lies on the tread of the wheel profile (:data:`TREAD_ZONES`),
     else InputError: the gauge and flange-back spacing put the running contact on the flange or off the tread.
-    The message gives the range of gauge - flange back spacing that the profiles allow at this flange back."""
+    The message gives the range of gauge - flange back spacing that the profiles allow at this flange back.
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair from :func:`trackdamage.contact.geometry.track_pair`.
+
+    Returns
+    -------
+    ContactPoint
+        The contact point of the centred wheelset.
+    """
     cp = contact_point(pair, 0.0)
     lo, hi = TREAD_ZONES[pair.wheel]
     if lo <= cp.y_wheel <= hi:
@@ -175,7 +234,26 @@ class ContactParameters:
 
 
 def nominal_contact_parameters(track: dict, wheel_radius: float, gauge: float, static_load: float) -> ContactParameters:
-    """C_H, ellipse and Kalker coefficients from :func:`trackdamage.contact.nominal_contact` at ``static_load``."""
+    """C_H, ellipse and Kalker coefficients from :func:`trackdamage.contact.nominal_contact` at ``static_load``.
+
+    Parameters
+    ----------
+    track : dict
+        Track parameter tree; its ``"contact"`` entry gives ``wheel_profile``, ``rail_profile``, ``inclination`` [1],
+        ``young_modulus`` [Pa] and ``poisson_ratio`` [1].
+    wheel_radius : float
+        Nominal wheel rolling radius [m].
+    gauge : float
+        Track gauge [m].
+    static_load : float
+        Static wheel load [N].
+
+    Returns
+    -------
+    ContactParameters
+        Hertz constant [N/m^1.5], semi-axes [m], load [N], shear modulus [Pa], Kalker coefficients [1] and rolling
+        radius [m].
+    """
     c = track["contact"]
     nc = nominal_contact(wheel=c["wheel_profile"], rail=c["rail_profile"], inclination=c["inclination"], gauge=gauge,
                          wheel_radius=wheel_radius, load=static_load, E=c["young_modulus"], nu=c["poisson_ratio"])
@@ -185,12 +263,40 @@ def nominal_contact_parameters(track: dict, wheel_radius: float, gauge: float, s
 
 
 def hertz_tangent_stiffness(C_H: float, N: float) -> float:
-    """Linearised Hertz stiffness dN/d delta = 1.5 C_H^(2/3) N^(1/3) (N/m) at load N (from N = C_H delta^1.5)."""
+    """Linearised Hertz stiffness dN/d delta = 1.5 C_H^(2/3) N^(1/3) (N/m) at load N (from N = C_H delta^1.5).
+
+    Parameters
+    ----------
+    C_H : float
+        Hertz constant [N/m^1.5].
+    N : float
+        Normal load [N].
+
+    Returns
+    -------
+    float
+        Tangent stiffness dN/dδ [N/m].
+    """
     return 1.5 * C_H ** (2.0 / 3.0) * N ** (1.0 / 3.0)
 
 
 def contact_resonance_hz(k_H: float, m_wheel: float, m_rail: float) -> float:
     """Wheel-on-rail contact resonance (Hz), wheel and rail masses on the Hertz spring (Knothe & Grassie,
     Vehicle System Dynamics 22, 1993):
-    f = (1/2pi) sqrt(k_H (1/m_w + 1/m_r))."""
+    f = (1/2pi) sqrt(k_H (1/m_w + 1/m_r)).
+
+    Parameters
+    ----------
+    k_H : float
+        Linearised Hertz contact stiffness [N/m].
+    m_wheel : float
+        Wheel (unsprung) mass on the spring [kg].
+    m_rail : float
+        Effective rail mass on the spring [kg].
+
+    Returns
+    -------
+    float
+        Resonance frequency [Hz].
+    """
     return math.sqrt(k_H * (1.0 / m_wheel + 1.0 / m_rail)) / (2.0 * math.pi)

@@ -120,7 +120,24 @@ class ContactTable:
         return self.data[:, :, int(round(-self.psi0 / self.dpsi)) if self.n_roll > 1 else 0, :]
 
     def at(self, zone: int, field: int, s: float, psi: float = 0.0) -> float:
-        """Bilinear interpolation of one field (clamped at the edges), the same rule as the engine kernel."""
+        """Bilinear interpolation of one field (clamped at the edges), the same rule as the engine kernel.
+
+        Parameters
+        ----------
+        zone : int
+            Profile zone: 0 tread, 1 flange.
+        field : int
+            Field index (``LIFT``, ``GAMMA``, ... of this module).
+        s : float
+            Lateral wheel displacement relative to its rail, toward the field side [m].
+        psi : float, optional
+            Relative roll angle [rad].
+
+        Returns
+        -------
+        float
+            The field's value, in its unit (module docstring).
+        """
         plane = self.data[zone, field]
         if self.n_roll == 1:
             return float(np.interp(s, self.s, plane[0]))
@@ -323,7 +340,41 @@ def build_contact_table(wheel: str = "S1002", rail: str = "60E2", inclination: f
                         flange_back_spacing: float = 1.360, wheel_radius: float = 0.625, E: float = 2.1e11,
                         nu: float = 0.28, s_min: float = -0.020, s_max: float = 0.016, ds: float = 1.0e-4,
                         n_rail: int = 3001, roll_max: float = 0.025, n_roll: int = 11) -> ContactTable:
-    """Compute the table of :func:`contact_table` (no caching)."""
+    """Compute the table of :func:`contact_table` (no caching).
+
+    Parameters
+    ----------
+    wheel : str, optional
+        Name of the built-in wheel profile (e.g. ``"S1002"``).
+    rail : str, optional
+        Name of the built-in rail profile (e.g. ``"60E2"``).
+    inclination : float, optional
+        Rail inclination as a slope [1] (1/40 = 0.025).
+    gauge : float, optional
+        Track gauge, 14 mm below the rail top [m].
+    flange_back_spacing : float, optional
+        Distance between the flange backs of the wheelset [m].
+    wheel_radius : float, optional
+        Nominal rolling radius at the tape circle [m].
+    E : float, optional
+        Young's modulus of wheel and rail steel [Pa].
+    nu : float, optional
+        Poisson's ratio [1], in [0, 0.5).
+    s_min, s_max : float, optional
+        Range of the lateral shift s [m]; it must contain 0.
+    ds : float, optional
+        Step of the shift grid [m], in (0, 1 mm].
+    n_rail : int, optional
+        Number of rail-profile sample points searched for the gap minimum [1].
+    roll_max : float, optional
+        Largest relative roll [rad], in (0, 0.05].
+    n_roll : int, optional
+        Number of roll planes (odd) [1].
+
+    Returns
+    -------
+    ContactTable
+    """
     if not (s_min < 0.0 < s_max) or not (0.0 < ds <= 1e-3):
         raise InputError(f"contact table range must contain 0 and ds must be in (0, 1 mm], got "
                          f"[{s_min}, {s_max}] step {ds}")

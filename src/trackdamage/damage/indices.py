@@ -37,28 +37,78 @@ RCF_COLUMN = "R_cf_1e-5_per_axle"
 
 
 def q_ts(Q, Q0):
-    """Track settlement index ``(Q / Q0)**1.21`` (paper Eq. (14)); Q and Q0 in the same unit, Q0 > 0."""
+    """Track settlement index ``(Q / Q0)**1.21`` (paper Eq. (14)); Q and Q0 in the same unit, Q0 > 0.
+
+    Parameters
+    ----------
+    Q : float or array_like
+        Wheel force driving settlement (any force unit, e.g. N).
+    Q0 : float
+        Baseline force, same unit as ``Q``, > 0.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        q_TS [1].
+    """
     q = non_negative_array("Q", Q)
     q0 = positive("Q0 (baseline Q)", Q0)
     return scalar_or_array((q / q0) ** SETTLEMENT_EXPONENT)
 
 
 def q_tcf(T_cf, T_cf0):
-    """Track component fatigue index ``T_cf / T_cf0`` (paper Eq. (16)); T_cf0 > 0."""
+    """Track component fatigue index ``T_cf / T_cf0`` (paper Eq. (16)); T_cf0 > 0.
+
+    Parameters
+    ----------
+    T_cf : float or array_like
+        Track component fatigue sum of Eq. (4) [N³].
+    T_cf0 : float
+        Baseline value, same unit, > 0.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        q_TCF [1].
+    """
     t = non_negative_array("T_cf", T_cf)
     t0 = positive("T_cf0 (baseline T_cf)", T_cf0)
     return scalar_or_array(t / t0)
 
 
 def q_aw(Tgamma, Tgamma0):
-    """Abrasive wear index ``Tgamma / Tgamma0`` (paper Eq. (17)); Tgamma0 > 0."""
+    """Abrasive wear index ``Tgamma / Tgamma0`` (paper Eq. (17)); Tgamma0 > 0.
+
+    Parameters
+    ----------
+    Tgamma : float or array_like
+        Wear number Tγ [N].
+    Tgamma0 : float
+        Baseline wear number [N], > 0.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        q_AW [1].
+    """
     t = non_negative_array("Tgamma", Tgamma)
     t0 = positive("Tgamma0 (baseline Tgamma)", Tgamma0)
     return scalar_or_array(t / t0)
 
 
 def q_rcf(R_cf):
-    """RCF index ``q_RCF = R_cf`` (paper Eq. (18)), in the paper's unit of 1e-5 per axle (pass R_cf in that unit)."""
+    """RCF index ``q_RCF = R_cf`` (paper Eq. (18)), in the paper's unit of 1e-5 per axle (pass R_cf in that unit).
+
+    Parameters
+    ----------
+    R_cf : float or array_like
+        RCF damage per axle, in units of 1e-5 per axle.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        q_RCF, in units of 1e-5 per axle.
+    """
     return scalar_or_array(non_negative_array("R_cf (1e-5/axle)", R_cf))
 
 
@@ -73,6 +123,17 @@ def baseline_row(table: pd.DataFrame, baseline: Mapping[str, float] | None = Non
     """The single row of ``table`` matching every ``column: value`` of ``baseline`` (default: the paper's).
 
     Raises InputError when a baseline column is missing, no row matches, or more than one row matches.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        One row per run.
+    baseline : Mapping of str to float, optional
+        Column values identifying the baseline row, in the table's units (default: the paper's).
+
+    Returns
+    -------
+    pandas.Series
     """
     if baseline is None:
         baseline = PAPER_BASELINE
@@ -151,6 +212,18 @@ def indices_with_reasons(
     Eqs. (14), (16), (17) of Ye et al. 2021 divide by the baseline's value) the baseline's value is not a number
     > 0, e.g. Tgamma0 = 0 on a perfect track. A row whose input is missing, not a number or negative gets NaN for
     that index only, and the reason counts those rows. The formulas are those of :func:`q_ts` ... :func:`q_rcf`.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        One row per run with the input columns of the indices (units of :func:`quantification_indices`).
+    baseline : Mapping of str to float, optional
+        Column values identifying the baseline row (default: the paper's baseline run).
+
+    Returns
+    -------
+    tuple
+        The table with the index columns [1], and a dict index -> reason.
     """
     if not isinstance(table, pd.DataFrame):
         raise InputError(f"table must be a pandas DataFrame, got {type(table).__name__}")

@@ -22,7 +22,20 @@ from ._checks import as_float_array
 
 
 def rotation_period(wheel_radius: float, speed: float) -> float:
-    """Wheel rotation period ``P = 2 pi R / V``, s (R rolling radius in m, V speed in m/s)."""
+    """Wheel rotation period ``P = 2 pi R / V``, s (R rolling radius in m, V speed in m/s).
+
+    Parameters
+    ----------
+    wheel_radius : float
+        Rolling radius R [m].
+    speed : float
+        Vehicle speed V [m/s].
+
+    Returns
+    -------
+    float
+        Period P [s].
+    """
     r = positive("wheel_radius (m)", wheel_radius)
     v = positive("speed (m/s)", speed)
     return 2.0 * math.pi * r / v
@@ -32,6 +45,20 @@ def rotation_peaks(t, force, period: float) -> np.ndarray:
     """Maximum of ``force`` in each complete wheel rotation (the A_i of Eq. (15)), in the force's unit.
 
     ``t`` (s) must be strictly increasing and as long as ``force``; see the module docstring for the windows.
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times, strictly increasing [s].
+    force : array_like
+        Force samples, same length as ``t`` (any unit, e.g. N).
+    period : float
+        Wheel rotation period [s].
+
+    Returns
+    -------
+    numpy.ndarray
+        One peak per complete rotation, in the force's unit.
     """
     t = as_float_array("t (s)", t)
     f = as_float_array("force", force)

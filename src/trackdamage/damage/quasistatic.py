@@ -41,7 +41,24 @@ def _signal(name: str, x) -> np.ndarray:
 
 
 def low_pass(x, dt: float, cutoff_hz: float = QUASI_STATIC_CUTOFF_HZ, order: int = 4) -> np.ndarray:
-    """Zero-phase Butterworth low-pass of a uniformly sampled signal (EN 14363's 20 Hz filter; order stated above)."""
+    """Zero-phase Butterworth low-pass of a uniformly sampled signal (EN 14363's 20 Hz filter; order stated above).
+
+    Parameters
+    ----------
+    x : array_like
+        Uniformly sampled signal (any unit).
+    dt : float
+        Sampling interval [s].
+    cutoff_hz : float, optional
+        Cut-off frequency [Hz].
+    order : int, optional
+        Butterworth filter order [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        Filtered signal, unit of ``x``.
+    """
     from scipy.signal import butter, sosfiltfilt
 
     a = _signal("signal", x)
@@ -56,7 +73,24 @@ def low_pass(x, dt: float, cutoff_hz: float = QUASI_STATIC_CUTOFF_HZ, order: int
 
 
 def quasi_static_value(x, dt: float, cutoff_hz: float = QUASI_STATIC_CUTOFF_HZ, percentile: float = 50.0) -> float:
-    """Quasi-static value of a force signal (EN 14363): ``percentile`` (default 50 %) of its 20 Hz low-pass."""
+    """Quasi-static value of a force signal (EN 14363): ``percentile`` (default 50 %) of its 20 Hz low-pass.
+
+    Parameters
+    ----------
+    x : array_like
+        Uniformly sampled force signal (any unit, e.g. N).
+    dt : float
+        Sampling interval [s].
+    cutoff_hz : float, optional
+        Cut-off frequency of the low-pass [Hz].
+    percentile : float, optional
+        Percentile taken of the filtered signal [%], in [0, 100].
+
+    Returns
+    -------
+    float
+        Quasi-static value, unit of ``x``.
+    """
     if not 0.0 <= float(percentile) <= 100.0:
         raise InputError(f"percentile must be in [0, 100], got {percentile!r}")
     return float(np.percentile(low_pass(x, dt, cutoff_hz), float(percentile)))
@@ -68,6 +102,24 @@ def sliding_mean_max(x, ds: float, window_m: float = 2.0, dt: float | None = Non
 
     If ``dt`` (s) is given, ``x`` is first low-pass filtered at ``cutoff_hz``. A record shorter than the window
     gives the mean of the whole record.
+
+    Parameters
+    ----------
+    x : array_like
+        Signal sampled uniformly along the track (any unit).
+    ds : float
+        Sampling distance [m].
+    window_m : float, optional
+        Length of the sliding window [m].
+    dt : float, optional
+        Sampling interval [s]; if given, ``x`` is first low-pass filtered.
+    cutoff_hz : float, optional
+        Cut-off frequency of that filter [Hz].
+
+    Returns
+    -------
+    float
+        Largest absolute sliding mean, unit of ``x``.
     """
     a = _signal("signal", x)
     ds = positive("ds (m)", ds)

@@ -32,7 +32,20 @@ MIN_BATCHES = 4
 
 def integrated_autocorrelation_time(x, c: float = SOKAL_C) -> float:
     """Integrated autocorrelation time tau = 1 + 2 sum rho_j of a stationary series (in samples; 1 if independent),
-    with Sokal's automatic window M (smallest M >= c tau(M)). A constant series has tau = 1."""
+    with Sokal's automatic window M (smallest M >= c tau(M)). A constant series has tau = 1.
+
+    Parameters
+    ----------
+    x : array_like
+        Stationary 1-D series (any unit).
+    c : float, optional
+        Sokal's window constant [1].
+
+    Returns
+    -------
+    float
+        τ [samples].
+    """
     x = np.asarray(x, dtype=float)
     if x.ndim != 1 or x.size < 2:
         raise InputError(f"need a 1-D series of at least 2 values, got shape {x.shape}")
@@ -56,7 +69,18 @@ def integrated_autocorrelation_time(x, c: float = SOKAL_C) -> float:
 
 
 def batch_length(x) -> int:
-    """Batch length b = ceil(2 tau) revolutions (module docstring), at least 1."""
+    """Batch length b = ceil(2 tau) revolutions (module docstring), at least 1.
+
+    Parameters
+    ----------
+    x : array_like
+        Per-revolution series (any unit).
+
+    Returns
+    -------
+    int
+        Batch length [revolutions].
+    """
     return max(1, int(math.ceil(2.0 * integrated_autocorrelation_time(x))))
 
 
@@ -65,6 +89,18 @@ def mean_ci95(x, batch: int | None = None) -> tuple[float, float, int, int]:
 
     Returns ``(mean, half_width, batch_length, n_batches)``; ``half_width`` is NaN when fewer than
     :data:`MIN_BATCHES` batches fit. ``batch`` overrides the autocorrelation-based batch length.
+
+    Parameters
+    ----------
+    x : array_like
+        Per-revolution series (any unit).
+    batch : int, optional
+        Batch length [revolutions]; default from the autocorrelation time.
+
+    Returns
+    -------
+    tuple
+        Mean and half-width (unit of ``x``), batch length and number of batches.
     """
     from scipy.stats import t as student_t
 
@@ -87,7 +123,24 @@ def mean_ci95(x, batch: int | None = None) -> tuple[float, float, int, int]:
 
 def rotation_values(t, x, period: float, reducer: str = "mean") -> np.ndarray:
     """Per-revolution ``reducer`` ("mean", "max" or "median") of ``x`` over complete wheel revolutions, with the
-    windows of :func:`trackdamage.damage.peaks.rotation_peaks` (an incomplete last revolution is discarded)."""
+    windows of :func:`trackdamage.damage.peaks.rotation_peaks` (an incomplete last revolution is discarded).
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times, strictly increasing [s].
+    x : array_like
+        Samples, same length as ``t`` (any unit).
+    period : float
+        Wheel rotation period [s].
+    reducer : str, optional
+        ``"mean"``, ``"max"`` or ``"median"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per complete revolution, unit of ``x``.
+    """
     from .peaks import rotation_peaks
 
     x = np.asarray(x, dtype=float)

@@ -88,6 +88,22 @@ def wear_number_without_spin(Fx, xi, Fy=0.0, eta=0.0):
     (``-Fx xi >= 0``): with spin, the lateral force carries the spin coupling (Kalker's C23) and ``-Fy eta`` may be
     negative, so this spin-free number can be < 0 when spin dominates; it is returned as computed (not clipped),
     and is then not a dissipated energy -- use :func:`wear_number` there.
+
+    Parameters
+    ----------
+    Fx : float or array_like
+        Longitudinal creep force on the wheel [N].
+    xi : float or array_like
+        Longitudinal creepage [1].
+    Fy : float or array_like, optional
+        Lateral creep force on the wheel [N].
+    eta : float or array_like, optional
+        Lateral creepage [1].
+
+    Returns
+    -------
+    float or numpy.ndarray
+        Tγ [N].
     """
     terms = [
         as_float_array("Fx (N)", Fx),

@@ -64,7 +64,18 @@ class FlatDefect:
         object.__setattr__(self, "wheel_radius", r)
 
     def radius_deviation(self, phi) -> np.ndarray:
-        """Δr (m, <= 0) at wheel angles ``phi`` (rad, any real; wrapped into [−π, π)), 0 off the flat."""
+        """Δr (m, <= 0) at wheel angles ``phi`` (rad, any real; wrapped into [−π, π)), 0 off the flat.
+
+        Parameters
+        ----------
+        phi : float or array_like
+            Wheel angle [rad].
+
+        Returns
+        -------
+        numpy.ndarray
+            Δr [m].
+        """
         return _delta_r_polar(wrap_angle(phi), self.length_mm * 1e-3, self.wheel_radius, self.shape)
 
     def wheel_flat(self) -> WheelFlat:
@@ -118,7 +129,18 @@ class PolygonDefect:
         object.__setattr__(self, "phase_deg", _finite("phase_deg", self.phase_deg, "polygon"))
 
     def radius_deviation(self, phi) -> np.ndarray:
-        """Δr = A cos(nφ + ψ) (m) at wheel angles ``phi`` (rad)."""
+        """Δr = A cos(nφ + ψ) (m) at wheel angles ``phi`` (rad).
+
+        Parameters
+        ----------
+        phi : float or array_like
+            Wheel angle [rad].
+
+        Returns
+        -------
+        numpy.ndarray
+            Δr [m].
+        """
         ph = np.asarray(phi, dtype=float)
         return self.amplitude_mm * 1e-3 * np.cos(self.order * ph + math.radians(self.phase_deg))
 

@@ -69,19 +69,61 @@ def flat_depth(length: float, wheel_radius: float, shape: str = "haversine") -> 
 
     Haversine: d = L²/(16R) (Lyon 1972; the paper's Eq. 1 definition of d_f). Chord: d = L²/(8R), the usual
     small-flat sagitta (Lyon 1972, the paper's Eq. 1); the exact sagitta is :func:`chord_sagitta`.
+
+    Parameters
+    ----------
+    length : float
+        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
+    wheel_radius : float
+        Nominal wheel radius R [m].
+    shape : str, optional
+        Flat shape, ``"haversine"`` or ``"chord"``.
+
+    Returns
+    -------
+    float
+        Depth d [m].
     """
     ell, r = _check(length, wheel_radius)
     return ell**2 / (16.0 * r) if _shape(shape) == "haversine" else ell**2 / (8.0 * r)
 
 
 def chord_sagitta(length: float, wheel_radius: float) -> float:
-    """Exact depth of a chord flat of chord length L: R − sqrt(R² − L²/4) (m), = L²/(8R) + O(L⁴/R³)."""
+    """Exact depth of a chord flat of chord length L: R − sqrt(R² − L²/4) (m), = L²/(8R) + O(L⁴/R³).
+
+    Parameters
+    ----------
+    length : float
+        Chord length L [m].
+    wheel_radius : float
+        Wheel radius R [m].
+
+    Returns
+    -------
+    float
+        Depth [m].
+    """
     ell, r = _check(length, wheel_radius)
     return r - math.sqrt(r * r - 0.25 * ell * ell)
 
 
 def flat_half_angle(length: float, wheel_radius: float, shape: str = "haversine") -> float:
-    """Half the angle (rad) the flat occupies on the wheel: L/(2R) (haversine, L arc length), asin(L/(2R)) (chord)."""
+    """Half the angle (rad) the flat occupies on the wheel: L/(2R) (haversine, L arc length), asin(L/(2R)) (chord).
+
+    Parameters
+    ----------
+    length : float
+        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
+    wheel_radius : float
+        Nominal wheel radius R [m].
+    shape : str, optional
+        Flat shape, ``"haversine"`` or ``"chord"``.
+
+    Returns
+    -------
+    float
+        Half-angle [rad].
+    """
     ell, r = _check(length, wheel_radius)
     return ell / (2.0 * r) if _shape(shape) == "haversine" else math.asin(ell / (2.0 * r))
 
@@ -108,6 +150,22 @@ def radius_deviation(x, length: float, wheel_radius: float, shape: str = "havers
     Haversine: the paper's Eq. 1, Δr = −(d/2)[1 − cos(2πx/L)] for 0 ≤ x ≤ L, 0 outside, d = L²/(16R).
     Chord: Δr = R cos θ0 / cos θ − R with θ = x/R − θ0 for 0 ≤ x ≤ 2Rθ0 (the chord spans the arc 2R asin(L/2R),
     slightly longer than its chord length L), 0 outside.
+
+    Parameters
+    ----------
+    x : float or array_like
+        Arc length from the start of the flat [m].
+    length : float
+        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
+    wheel_radius : float
+        Nominal wheel radius R [m].
+    shape : str, optional
+        Flat shape, ``"haversine"`` or ``"chord"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        Δr [m], ≤ 0.
     """
     ell, r = _check(length, wheel_radius)
     xs = np.asarray(x, dtype=float)
@@ -123,6 +181,24 @@ def centre_height_support(phi, length: float, wheel_radius: float, shape: str, n
     Direct maximisation over ``n_profile`` profile samples spanning the flat (its edges included, which also covers
     the round part of the wheel: for |φ| ≤ half-angle the highest round-wheel point is at the nearer flat edge).
     Outside the flat's angular span h = R.
+
+    Parameters
+    ----------
+    phi : float or array_like
+        Wheel rotation angle φ, 0 with the flat's middle at the bottom [rad].
+    length : float
+        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
+    wheel_radius : float
+        Nominal wheel radius R [m].
+    shape : str
+        Flat shape, ``"haversine"`` or ``"chord"``.
+    n_profile : int, optional
+        Number of profile samples spanning the flat [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        Wheel-centre height h [m].
     """
     ell, r = _check(length, wheel_radius)
     ph = np.atleast_1d(np.asarray(phi, dtype=float))
@@ -200,14 +276,36 @@ class WheelFlat:
         return float(self.table_drop.max())
 
     def drop_at(self, rolled) -> np.ndarray:
-        """Centre drop (m, ≥ 0, downward) at rolled distance(s) ``rolled`` (m), periodic in 2πR, vectorised."""
+        """Centre drop (m, ≥ 0, downward) at rolled distance(s) ``rolled`` (m), periodic in 2πR, vectorised.
+
+        Parameters
+        ----------
+        rolled : float or array_like
+            Rolled distance of the wheel [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Downward centre drop [m].
+        """
         x = np.asarray(rolled, dtype=float)
         c = self.circumference
         u = np.mod(x + 0.5 * c, c) - 0.5 * c
         return np.interp(u, self.table_rolled, self.table_drop, left=0.0, right=0.0)
 
     def centre_drop(self, rolled) -> np.ndarray:
-        """Alias of :meth:`drop_at`: downward wheel-centre displacement (m) vs rolled distance (m)."""
+        """Alias of :meth:`drop_at`: downward wheel-centre displacement (m) vs rolled distance (m).
+
+        Parameters
+        ----------
+        rolled : float or array_like
+            Rolled distance of the wheel [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Downward centre drop [m].
+        """
         return self.drop_at(rolled)
 
     @property
@@ -216,7 +314,18 @@ class WheelFlat:
         return float(self.table_rolled[1] - self.table_rolled[0])
 
     def slope_at(self, rolled) -> np.ndarray:
-        """d(drop)/d(rolled) (dimensionless), periodic, from central differences of the table (vectorised)."""
+        """d(drop)/d(rolled) (dimensionless), periodic, from central differences of the table (vectorised).
+
+        Parameters
+        ----------
+        rolled : float or array_like
+            Rolled distance of the wheel [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Slope of the drop [1].
+        """
         x = np.asarray(rolled, dtype=float)
         c = self.circumference
         u = np.mod(x + 0.5 * c, c) - 0.5 * c
@@ -230,6 +339,24 @@ def drop_from_uniform_table(rolled: float, start: float, step: float, drops, cir
     ``start`` = ``WheelFlat.table_rolled[0]``, ``step`` = ``WheelFlat.table_step``, ``drops`` =
     ``WheelFlat.table_drop``, ``circumference`` = 2πR. Same result as :meth:`WheelFlat.drop_at` (linear
     interpolation, zero outside the table, periodic in the circumference).
+
+    Parameters
+    ----------
+    rolled : float
+        Rolled distance of the wheel [m].
+    start : float
+        Rolled distance of the table's first entry [m].
+    step : float
+        Uniform step of the table [m].
+    drops : numpy.ndarray
+        Centre drops at the table points [m].
+    circumference : float
+        Wheel circumference 2πR [m].
+
+    Returns
+    -------
+    float
+        Centre drop [m].
     """
     u = (rolled + 0.5 * circumference) % circumference - 0.5 * circumference
     pos = (u - start) / step

@@ -39,6 +39,26 @@ def jenkins_p1(
 
     ``static_load`` P0 (N), ``dip_angle`` total 2α (rad), ``speed`` V (m/s), ``hertz_stiffness`` linearised k_H
     (N/m), ``effective_rail_mass`` m_e (kg), ``unsprung_mass`` m_u per wheel (kg).
+
+    Parameters
+    ----------
+    static_load : float
+        Static wheel load P0 [N].
+    dip_angle : float
+        Total dip angle 2α [rad].
+    speed : float
+        Vehicle speed V [m/s].
+    hertz_stiffness : float
+        Linearised Hertz contact stiffness k_H [N/m].
+    effective_rail_mass : float
+        Effective rail mass m_e [kg].
+    unsprung_mass : float
+        Unsprung mass per wheel m_u [kg].
+
+    Returns
+    -------
+    float
+        P1 [N].
     """
     p0 = non_negative("static_load", static_load)
     a2 = non_negative("dip_angle", dip_angle)
@@ -64,6 +84,28 @@ def jenkins_p2(
     track stiffness k_t (N/m), damping c_t (N·s/m), mass m_t (kg) per rail; defaults are GM/TT0088's.
     The bracket is 1 − (π/2) ζ with ζ = c_t / (2 sqrt(k_t (m_u+m_t))), the first-order damping reduction of the
     peak; it is rejected when it would be <= 0 (ζ >= 2/π), outside the formula's validity.
+
+    Parameters
+    ----------
+    static_load : float
+        Static wheel load P0 [N].
+    dip_angle : float
+        Total dip angle 2α [rad].
+    speed : float
+        Vehicle speed V [m/s].
+    unsprung_mass : float
+        Unsprung mass per wheel m_u [kg].
+    track_stiffness : float, optional
+        Equivalent track stiffness per rail k_t [N/m].
+    track_damping : float, optional
+        Equivalent track damping per rail c_t [N s/m].
+    track_mass : float, optional
+        Equivalent track mass per rail m_t [kg].
+
+    Returns
+    -------
+    float
+        P2 [N].
     """
     p0 = non_negative("static_load", static_load)
     a2 = non_negative("dip_angle", dip_angle)
@@ -86,6 +128,20 @@ def equivalent_dip_angle(length: float, wheel_radius: float, shape: str = "haver
 
     Haversine: the steepest slope of Δr is π d / L with d = L²/(16R); the wheel meets a slope change of twice that,
     2α_eq = π L / (8R). Chord: the centre path kinks by 2 sin θ0 = L/R at the flat's middle, 2α_eq = L/R.
+
+    Parameters
+    ----------
+    length : float
+        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
+    wheel_radius : float
+        Nominal wheel radius R [m].
+    shape : str, optional
+        Flat shape, ``"haversine"`` or ``"chord"``.
+
+    Returns
+    -------
+    float
+        2α_eq [rad].
     """
     ell, r = _check(length, wheel_radius)
     return math.pi * ell / (8.0 * r) if _shape(shape) == "haversine" else ell / r
