@@ -13,10 +13,32 @@ MS = 1.0e-3  #: 1 ms in s
 
 
 def kmh_to_ms(v_kmh: float) -> float:
-    """Speed in km/h to m/s."""
+    """Speed in km/h to m/s.
+
+    Parameters
+    ----------
+    v_kmh : float
+        Speed [km/h].
+
+    Returns
+    -------
+    float
+        Speed [m/s].
+    """
     return v_kmh * KMH
 
 
 def ms_to_kmh(v_ms: float) -> float:
-    """Speed in m/s to km/h."""
+    """Speed in m/s to km/h.
+
+    Parameters
+    ----------
+    v_ms : float
+        Speed [m/s].
+
+    Returns
+    -------
+    float
+        Speed [km/h].
+    """
     return v_ms / KMH

@@ -9,7 +9,19 @@ from .errors import InputError
 
 
 def finite(name: str, value: float) -> float:
-    """Return ``value`` as float, or raise if it is not a finite number."""
+    """Return ``value`` as float, or raise if it is not a finite number.
+
+    Parameters
+    ----------
+    name : str
+        Name of the value for the error message.
+    value : float
+        The value to check (any unit).
+
+    Returns
+    -------
+    float
+    """
     try:
         x = float(value)
     except (TypeError, ValueError):
@@ -20,7 +32,19 @@ def finite(name: str, value: float) -> float:
 
 
 def positive(name: str, value: float) -> float:
-    """Return ``value`` as float, or raise if it is not finite and > 0."""
+    """Return ``value`` as float, or raise if it is not finite and > 0.
+
+    Parameters
+    ----------
+    name : str
+        Name of the value for the error message.
+    value : float
+        The value to check (any unit).
+
+    Returns
+    -------
+    float
+    """
     x = finite(name, value)
     if x <= 0.0:
         raise InputError(f"{name} must be > 0, got {value!r}")
@@ -28,7 +52,19 @@ def positive(name: str, value: float) -> float:
 
 
 def non_negative(name: str, value: float) -> float:
-    """Return ``value`` as float, or raise if it is not finite and >= 0."""
+    """Return ``value`` as float, or raise if it is not finite and >= 0.
+
+    Parameters
+    ----------
+    name : str
+        Name of the value for the error message.
+    value : float
+        The value to check (any unit).
+
+    Returns
+    -------
+    float
+    """
     x = finite(name, value)
     if x < 0.0:
         raise InputError(f"{name} must be >= 0, got {value!r}")
@@ -37,7 +73,21 @@ def non_negative(name: str, value: float) -> float:
 
 def read_text_file(path, what: str, strict: bool = True) -> str:
     """The text of a user's file; InputError naming ``what`` and the file if it cannot be read, is empty, is binary
-    (holds NUL bytes) or, with ``strict``, is not UTF-8 (otherwise undecodable bytes become U+FFFD)."""
+    (holds NUL bytes) or, with ``strict``, is not UTF-8 (otherwise undecodable bytes become U+FFFD).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    what : str
+        What the file is, for the error message.
+    strict : bool, optional
+        Reject text that is not UTF-8.
+
+    Returns
+    -------
+    str
+    """
     p = Path(path)
     try:
         raw = p.read_bytes()

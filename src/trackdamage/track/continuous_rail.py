@@ -45,7 +45,20 @@ MAX_BETA_SPACING = 1.4
 
 def winkler_beta(bending_stiffness: float, foundation_modulus: float) -> float:
     """beta = (k / (4 EI))^(1/4), 1/m: the inverse characteristic length of a beam on a Winkler foundation
-    (Hetényi 1946). ``bending_stiffness`` EI in N m^2, ``foundation_modulus`` k in N/m^2."""
+    (Hetényi 1946). ``bending_stiffness`` EI in N m^2, ``foundation_modulus`` k in N/m^2.
+
+    Parameters
+    ----------
+    bending_stiffness : float
+        Bending stiffness EI of the beam [N m²].
+    foundation_modulus : float
+        Winkler foundation modulus k [N/m²].
+
+    Returns
+    -------
+    float
+        β [1/m].
+    """
     EI = positive("bending stiffness EI (N m^2)", bending_stiffness)
     k = positive("foundation modulus k (N/m^2)", foundation_modulus)
     return (k / (4.0 * EI)) ** 0.25
@@ -53,14 +66,40 @@ def winkler_beta(bending_stiffness: float, foundation_modulus: float) -> float:
 
 def beam_point_stiffness(bending_stiffness: float, foundation_modulus: float) -> float:
     """Static point stiffness K = 2 k / beta (N/m) of an infinite Euler-Bernoulli beam on a Winkler foundation
-    under a point force (Hetényi 1946; Esveld 2001, Sec. 5.2)."""
+    under a point force (Hetényi 1946; Esveld 2001, Sec. 5.2).
+
+    Parameters
+    ----------
+    bending_stiffness : float
+        Bending stiffness EI of the beam [N m²].
+    foundation_modulus : float
+        Winkler foundation modulus k [N/m²].
+
+    Returns
+    -------
+    float
+        K [N/m].
+    """
     k = positive("foundation modulus k (N/m^2)", foundation_modulus)
     return 2.0 * k / winkler_beta(bending_stiffness, k)
 
 
 def torsion_point_stiffness(torsional_rigidity: float, foundation_modulus: float) -> float:
     """Static point roll stiffness K_t = 2 sqrt(GJ k_t) (N m/rad) of an infinite rod on a torsional Winkler
-    foundation k_t (N m/rad per m) under a point moment (Saint-Venant torsion; Hetényi 1946, string analogue)."""
+    foundation k_t (N m/rad per m) under a point moment (Saint-Venant torsion; Hetényi 1946, string analogue).
+
+    Parameters
+    ----------
+    torsional_rigidity : float
+        Torsional rigidity GJ of the rod [N m²].
+    foundation_modulus : float
+        Torsional foundation modulus k_t [N m/rad per m].
+
+    Returns
+    -------
+    float
+        K_t [N m/rad].
+    """
     GJ = positive("torsional rigidity GJ (N m^2)", torsional_rigidity)
     kt = positive("torsional foundation modulus k_t (N m/rad/m)", foundation_modulus)
     return 2.0 * math.sqrt(GJ * kt)
@@ -68,7 +107,22 @@ def torsion_point_stiffness(torsional_rigidity: float, foundation_modulus: float
 
 def discrete_torsion_point_stiffness(torsional_rigidity: float, seat_stiffness: float, spacing: float) -> float:
     """Exact roll stiffness (N m/rad) of an infinite rod of rigidity GJ on discrete roll springs k_s at spacing a,
-    for a moment above a seat: K = k_s + 2 (GJ/a)(1 - r), r + 1/r = 2 + k_s a / GJ (module docstring)."""
+    for a moment above a seat: K = k_s + 2 (GJ/a)(1 - r), r + 1/r = 2 + k_s a / GJ (module docstring).
+
+    Parameters
+    ----------
+    torsional_rigidity : float
+        Torsional rigidity GJ of the rod [N m²].
+    seat_stiffness : float
+        Roll stiffness k_s of one discrete support [N m/rad].
+    spacing : float
+        Support spacing a [m].
+
+    Returns
+    -------
+    float
+        K [N m/rad].
+    """
     GJ = positive("torsional rigidity GJ (N m^2)", torsional_rigidity)
     ks = positive("seat roll stiffness k_s (N m/rad)", seat_stiffness)
     a = positive("seat spacing a (m)", spacing)
@@ -78,7 +132,20 @@ def discrete_torsion_point_stiffness(torsional_rigidity: float, seat_stiffness: 
 
 
 def effective_support_count(point_stiffness: float, seat_stiffness: float) -> float:
-    """Number of rail seats that effectively carry a point load: K / k_s."""
+    """Number of rail seats that effectively carry a point load: K / k_s.
+
+    Parameters
+    ----------
+    point_stiffness : float
+        Point stiffness K of the continuous model (N/m, or N m/rad for roll).
+    seat_stiffness : float
+        Stiffness k_s of one rail seat, same unit as ``point_stiffness``.
+
+    Returns
+    -------
+    float
+        K / k_s [1].
+    """
     return positive("point stiffness", point_stiffness) / positive("seat stiffness", seat_stiffness)
 
 
@@ -90,6 +157,15 @@ def lumped_track_support(p: dict) -> dict:
     rail-roll stiffness, N m/rad) and the effective support counts ``n_fastener``, ``n_ballast``, ``n_roll`` and
     ``beta_fastener`` (1/m). ``p["continuous_rail"]`` holds the rail section and the sleeper spacing; without it
     (an older parameter set) the seat values are used as the lumped ones (counts 1).
+
+    Parameters
+    ----------
+    p : dict
+        Validated track parameter set (SI values: N/m, N s/m, kg, m).
+
+    Returns
+    -------
+    dict
     """
     fa, ba = p["fastener"], p["ballast"]
     seat_roll = fa["stiffness_z"] * fa["pad_width"] ** 2 / 12.0

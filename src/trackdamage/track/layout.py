@@ -50,20 +50,65 @@ class TrackLayout:
     ``tables`` directly."""
 
     def curvature(self, s: np.ndarray) -> np.ndarray:
-        """Curvature 1/R (1/m, + to the left) at track positions ``s`` (m)."""
+        """Curvature 1/R (1/m, + to the left) at track positions ``s`` (m).
+
+        Parameters
+        ----------
+        s : numpy.ndarray
+            Track positions [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Curvature [1/m].
+        """
         return np.zeros_like(np.asarray(s, dtype=float))
 
     def cant(self, s: np.ndarray) -> np.ndarray:
-        """Cant angle (rad, + right rail raised) at ``s`` (m)."""
+        """Cant angle (rad, + right rail raised) at ``s`` (m).
+
+        Parameters
+        ----------
+        s : numpy.ndarray
+            Track positions [m].
+
+        Returns
+        -------
+        numpy.ndarray
+            Cant angle [rad].
+        """
         return np.zeros_like(np.asarray(s, dtype=float))
 
     def irregularity(self, s: np.ndarray) -> dict:
-        """Rail irregularities (m) at ``s`` (m): ``z_left``, ``z_right``, ``y_left``, ``y_right``."""
+        """Rail irregularities (m) at ``s`` (m): ``z_left``, ``z_right``, ``y_left``, ``y_right``.
+
+        Parameters
+        ----------
+        s : numpy.ndarray
+            Track positions [m].
+
+        Returns
+        -------
+        dict of numpy.ndarray
+            Irregularities [m].
+        """
         z = np.zeros_like(np.asarray(s, dtype=float))
         return {"z_left": z, "z_right": z, "y_left": z, "y_right": z}
 
     def tables(self, length: float, ds: float) -> LayoutTables:
-        """The layout sampled from s = 0 to at least ``length`` (m) every ``ds`` (m)."""
+        """The layout sampled from s = 0 to at least ``length`` (m) every ``ds`` (m).
+
+        Parameters
+        ----------
+        length : float
+            Length of track to cover from s = 0 [m].
+        ds : float
+            Sampling step along the track [m].
+
+        Returns
+        -------
+        LayoutTables
+        """
         s = np.arange(int(np.ceil(length / ds)) + 1) * ds
         rows = dict(self.irregularity(s))
         rows["curvature"] = self.curvature(s)
@@ -75,13 +120,31 @@ class StraightTrack(TrackLayout):
     """Tangent track without cant carrying a :class:`trackdamage.excitation.TrackIrregularity` (the paper's case).
 
     The excitation module's lateral irregularities are positive to the RIGHT; the engine's y is positive to the
-    LEFT, so they are negated here, once."""
+    LEFT, so they are negated here, once.
+
+    Parameters
+    ----------
+    irregularity : trackdamage.excitation.TrackIrregularity
+        The rail irregularities (m) on their own track grid (m).
+    """
 
     def __init__(self, irregularity):
         self.track_irregularity = irregularity
 
     def tables(self, length: float, ds: float) -> LayoutTables:
-        """The irregularity's own grid and samples (no resampling), with zero curvature and cant."""
+        """The irregularity's own grid and samples (no resampling), with zero curvature and cant.
+
+        Parameters
+        ----------
+        length : float
+            Length of track to cover from s = 0 [m].
+        ds : float
+            Sampling step along the track [m].
+
+        Returns
+        -------
+        LayoutTables
+        """
         irr = self.track_irregularity
         zero = np.zeros(len(irr.s))
         rows = {"z_left": np.asarray(irr.vertical_left), "z_right": np.asarray(irr.vertical_right),
@@ -92,7 +155,23 @@ class StraightTrack(TrackLayout):
 
 def straight_track(config, length: float, dx: float, band_m) -> StraightTrack:
     """The built-in ``straight`` layout of a run: :func:`trackdamage.excitation.make_irregularity` of the run's
-    ``irregularity`` and ``seed`` over ``length`` (m) on the grid ``dx`` (m), wavelength band ``band_m`` (m)."""
+    ``irregularity`` and ``seed`` over ``length`` (m) on the grid ``dx`` (m), wavelength band ``band_m`` (m).
+
+    Parameters
+    ----------
+    config : RunConfig
+        The run configuration (its ``irregularity`` and ``seed``).
+    length : float
+        Length of the irregularity record [m].
+    dx : float
+        Sampling step [m].
+    band_m : tuple of float
+        Wavelength band (shortest, longest) [m].
+
+    Returns
+    -------
+    StraightTrack
+    """
     from ..excitation import make_irregularity
 
     return StraightTrack(make_irregularity(config.irregularity, length, seed=config.seed, dx_m=dx, band_m=band_m))
@@ -102,14 +181,34 @@ _LAYOUTS: dict[str, Callable] = {"straight": straight_track}
 
 
 def register_layout(name: str, factory: Callable) -> None:
-    """Make a layout available by name: ``factory(config, length, dx, band_m)`` returns a :class:`TrackLayout`."""
+    """Make a layout available by name: ``factory(config, length, dx, band_m)`` returns a :class:`TrackLayout`.
+
+    Parameters
+    ----------
+    name : str
+        Layout name, as a run configuration gives it.
+    factory : Callable
+        ``factory(config, length, dx, band_m)`` -> :class:`TrackLayout`; length and dx in m, band_m a wavelength
+        band in m.
+    """
     if not callable(factory):
         raise InputError(f"register_layout({name!r}, ...): the factory must be callable")
     _LAYOUTS[name] = factory
 
 
 def get_layout(name: str) -> Callable:
-    """The factory of layout ``name``; InputError naming the valid ones if there is none."""
+    """The factory of layout ``name``; InputError naming the valid ones if there is none.
+
+    Parameters
+    ----------
+    name : str
+        Registered layout name (e.g. ``"straight"``).
+
+    Returns
+    -------
+    Callable
+        The layout factory.
+    """
     if name not in _LAYOUTS:
         raise InputError(f"unknown track layout {name!r}; valid: {', '.join(_LAYOUTS)}")
     return _LAYOUTS[name]

@@ -36,7 +36,18 @@ RAIL_HEIGHT = 0.172  # m, 60E1/60E2 rail height (EN 13674-1): level of the rail 
 
 def rail_crown_offset(p: dict) -> tuple[float, float]:
     """Rail crown relative to the rail's CoG in the pair frame (m; toward the field side, up): the rail stands
-    rotated by alpha = atan(inclination) about its crown toward the track centre, CoG ``rail.cg_depth`` below it."""
+    rotated by alpha = atan(inclination) about its crown toward the track centre, CoG ``rail.cg_depth`` below it.
+
+    Parameters
+    ----------
+    p : dict
+        Validated track parameter set (SI values: N/m, N s/m, kg, m).
+
+    Returns
+    -------
+    tuple of float
+        Lateral and vertical offset of the crown from the rail CoG [m].
+    """
     d = float(p["rail"]["cg_depth"])
     alpha = math.atan(float(p["contact"]["inclination"]))
     return -d * math.sin(alpha), d * math.cos(alpha)
@@ -46,7 +57,24 @@ def build_moving_track(p: dict, wheelset_x: list[float], lateral: bool = False, 
                        ) -> tuple[list[Body], list[ForceElement], dict[str, str]]:
     """Track bodies and elements under each wheelset; returns (bodies, elements, {wheel name: rail body}).
     ``lateral=True`` adds the lateral and roll DOFs and elements (module docstring); ``rail_crown_y`` is then the
-    lateral distance of the rail crowns from the track centre (default ``rail.lateral_position``)."""
+    lateral distance of the rail crowns from the track centre (default ``rail.lateral_position``).
+
+    Parameters
+    ----------
+    p : dict
+        Validated track parameter set (SI values: N/m, N s/m, kg, m).
+    wheelset_x : list of float
+        Longitudinal positions of the wheelsets in the vehicle frame [m].
+    lateral : bool, optional
+        Add the lateral and roll degrees of freedom.
+    rail_crown_y : float, optional
+        Lateral distance of the rail crowns from the track centre [m].
+
+    Returns
+    -------
+    tuple
+        Bodies, force elements and the map wheel name -> rail body name.
+    """
     ra, sl, fa, ba = p["rail"], p["sleeper"], p["fastener"], p["ballast"]
     y0 = ra["lateral_position"]
     if lateral:
@@ -97,7 +125,18 @@ def build_moving_track(p: dict, wheelset_x: list[float], lateral: bool = False, 
 
 
 def rail_point_stiffness(p: dict) -> float:
-    """Static vertical stiffness of one rail of the moving track (N/m): fastener and ballast in series."""
+    """Static vertical stiffness of one rail of the moving track (N/m): fastener and ballast in series.
+
+    Parameters
+    ----------
+    p : dict
+        Validated track parameter set (SI values: N/m, N s/m, kg, m).
+
+    Returns
+    -------
+    float
+        Vertical stiffness [N/m].
+    """
     kf, kb = p["fastener"]["stiffness_z"], p["ballast"]["stiffness_z"]
     return kf * kb / (kf + kb)
 
@@ -106,7 +145,24 @@ def static_gauge_widening(p: dict, lateral_force: float, vertical_force: float, 
     """Loaded-gauge widening (m) of the lateral moving track under a static wheelset load: ``lateral_force`` (N)
     outward at the crown of each rail and ``vertical_force`` (N) down, as a gauge restraint test applies them
     (49 CFR 213.110: GRMS, PTLF). Solved on the assembled stiffness matrix; the widening is measured at the gauge
-    point 14 mm below the running surface (EN 13848-1), rail lateral and roll motion included."""
+    point 14 mm below the running surface (EN 13848-1), rail lateral and roll motion included.
+
+    Parameters
+    ----------
+    p : dict
+        Validated track parameter set (SI values: N/m, N s/m, kg, m).
+    lateral_force : float
+        Outward lateral force at each rail crown [N].
+    vertical_force : float
+        Downward vertical force on each rail [N].
+    gauge : float, optional
+        Track gauge [m].
+
+    Returns
+    -------
+    float
+        Gauge widening [m].
+    """
     import numpy as np
 
     from ..solver.variants.full_diagnostics import GAUGE_POINT_DEPTH

@@ -77,14 +77,36 @@ BOBO_SCHEMA: dict[str, dict[str, Any]] = {
 
 
 def wheelset_positions(p: dict) -> list[float]:
-    """x of wheelsets 1..4 (vehicle frame, m): 1 leads. From Table A1 pivot distance and wheel base."""
+    """x of wheelsets 1..4 (vehicle frame, m): 1 leads. From Table A1 pivot distance and wheel base.
+
+    Parameters
+    ----------
+    p : dict
+        Validated vehicle parameter set (lengths in m).
+
+    Returns
+    -------
+    list of float
+        Positions [m].
+    """
     xb = 0.5 * p["bogie"]["pivot_distance"]
     a = 0.5 * p["bogie"]["wheel_base"]
     return [xb + a, xb - a, -xb + a, -xb - a]
 
 
 def unsprung_motor_fraction(p: dict) -> float:
-    """Static share of the motor weight carried by the axle (0 for frame-mounted motors), lever rule."""
+    """Static share of the motor weight carried by the axle (0 for frame-mounted motors), lever rule.
+
+    Parameters
+    ----------
+    p : dict
+        Validated vehicle parameter set.
+
+    Returns
+    -------
+    float
+        Fraction [1], in [0, 1].
+    """
     m = p["motor"]
     if m["suspension"] == "frame_mounted":
         return 0.0
@@ -93,7 +115,20 @@ def unsprung_motor_fraction(p: dict) -> float:
 
 def build_bobo(p: dict, lateral: bool = False) -> tuple[list[Body], list[ForceElement], list[WheelDef]]:
     """Bodies, force elements and wheels of the Bo-Bo locomotive from a validated vehicle parameter set ``p``;
-    ``lateral=True`` adds the lateral and yaw DOFs and elements (module docstring)."""
+    ``lateral=True`` adds the lateral and yaw DOFs and elements (module docstring).
+
+    Parameters
+    ----------
+    p : dict
+        Validated vehicle parameter set (SI values: kg, kg m², m, N/m, N s/m).
+    lateral : bool, optional
+        Add the lateral and yaw degrees of freedom.
+
+    Returns
+    -------
+    tuple
+        Bodies, force elements and wheel definitions.
+    """
     cb, bg, ws, mo = p["carbody"], p["bogie"], p["wheelset"], p["motor"]
     pr, se = p["primary"], p["secondary"]
     R0 = ws["wheel_radius"]
@@ -225,7 +260,18 @@ def _lateral_elements(p: dict, xw: list[float], bogie_x: list[float], motor_x: l
 
 
 def vehicle_mass(p: dict) -> float:
-    """Total mass of the locomotive (kg): carbody + 2 bogies + 4 wheelsets + 4 motors (Table A1)."""
+    """Total mass of the locomotive (kg): carbody + 2 bogies + 4 wheelsets + 4 motors (Table A1).
+
+    Parameters
+    ----------
+    p : dict
+        Validated vehicle parameter set (masses in kg).
+
+    Returns
+    -------
+    float
+        Mass [kg].
+    """
     return (p["carbody"]["mass"] + 2 * p["bogie"]["mass"] + 4 * p["wheelset"]["mass"] + 4 * p["motor"]["mass"])
 
 
