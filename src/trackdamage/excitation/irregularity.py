@@ -101,12 +101,34 @@ class TrackIrregularity:
         return float(self.s[-1])
 
     def vertical_at(self, s) -> tuple[np.ndarray, np.ndarray]:
-        """(z_left, z_right) in m at distance(s) ``s`` (m), linear interpolation, vectorised."""
+        """(z_left, z_right) in m at distance(s) ``s`` (m), linear interpolation, vectorised.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Distance along the track [m].
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            z_left, z_right [m].
+        """
         x = np.asarray(s, dtype=float)
         return np.interp(x, self.s, self.vertical_left), np.interp(x, self.s, self.vertical_right)
 
     def lateral_at(self, s) -> tuple[np.ndarray, np.ndarray]:
-        """(y_left, y_right) in m at distance(s) ``s`` (m), linear interpolation, vectorised."""
+        """(y_left, y_right) in m at distance(s) ``s`` (m), linear interpolation, vectorised.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Distance along the track [m].
+
+        Returns
+        -------
+        tuple of numpy.ndarray
+            y_left, y_right [m].
+        """
         x = np.asarray(s, dtype=float)
         return np.interp(x, self.s, self.lateral_left), np.interp(x, self.s, self.lateral_right)
 
@@ -126,7 +148,22 @@ def _check_band(band_m, dx_m: float) -> tuple[float, float]:
 
 
 def synthesis_period_points(length_m: float, dx_m: float, band_m) -> int:
-    """Number of grid points of one synthesis period (>= run length and >= MIN_PERIODS × longest wavelength)."""
+    """Number of grid points of one synthesis period (>= run length and >= MIN_PERIODS × longest wavelength).
+
+    Parameters
+    ----------
+    length_m : float
+        Run length [m].
+    dx_m : float
+        Grid spacing [m].
+    band_m : tuple of float
+        Wavelength band (shortest, longest) [m].
+
+    Returns
+    -------
+    int
+        Number of points [1].
+    """
     lam_min, lam_max = _check_band(band_m, dx_m)
     n_run = int(round(length_m / dx_m)) + 1
     n_min = int(math.ceil(MIN_PERIODS_OF_LONGEST_WAVE * lam_max / dx_m))
@@ -139,6 +176,22 @@ def band_bin_power(psd: PsdFunction, n_points: int, dx_m: float, band_m) -> tupl
 
     Bins are centred on Ω_k = k·2π/(n dx) with half-width ΔΩ/2; the integral is over the bin ∩ band, and the power
     of bins whose centre is outside the band is added to the nearest in-band bin.
+
+    Parameters
+    ----------
+    psd : PsdFunction
+        One-sided PSD S(Ω), Ω in rad/m (m²/(rad/m) or rad²/(rad/m)).
+    n_points : int
+        Number of points of the period [1].
+    dx_m : float
+        Grid spacing [m].
+    band_m : tuple of float
+        Wavelength band (shortest, longest) [m].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Bin indices k and bin powers (m² or rad²).
     """
     lam_min, lam_max = _check_band(band_m, dx_m)
     w_lo, w_hi = 2.0 * np.pi / lam_max, 2.0 * np.pi / lam_min
@@ -168,6 +221,24 @@ def synthesise_periodic_profile(
     """One full period (``n_points`` samples, spacing ``dx_m``) of a random-phase sum of cosines with PSD ``psd``.
 
     Its mean square over the period is exactly ∑ bin power = ∫_band S dΩ (one-sided S). Units follow ``psd``.
+
+    Parameters
+    ----------
+    psd : PsdFunction
+        One-sided PSD S(Ω), Ω in rad/m.
+    n_points : int
+        Number of samples of the period (even) [1].
+    dx_m : float
+        Grid spacing [m].
+    band_m : tuple of float
+        Wavelength band (shortest, longest) [m].
+    rng : numpy.random.Generator
+        Source of the random phases.
+
+    Returns
+    -------
+    numpy.ndarray
+        The profile (m or rad, after ``psd``).
     """
     if n_points % 2:
         raise InputError(f"n_points must be even, got {n_points}")
@@ -180,7 +251,26 @@ def synthesise_periodic_profile(
 
 
 def synthesise_profile(psd: PsdFunction, length_m: float, dx_m: float, band_m, rng: np.random.Generator) -> np.ndarray:
-    """Profile on s = 0, dx, ..., length (the first part of one synthesis period), units of ``psd``."""
+    """Profile on s = 0, dx, ..., length (the first part of one synthesis period), units of ``psd``.
+
+    Parameters
+    ----------
+    psd : PsdFunction
+        One-sided PSD S(Ω), Ω in rad/m.
+    length_m : float
+        Profile length [m].
+    dx_m : float
+        Grid spacing [m].
+    band_m : tuple of float
+        Wavelength band (shortest, longest) [m].
+    rng : numpy.random.Generator
+        Source of the random phases.
+
+    Returns
+    -------
+    numpy.ndarray
+        The profile (m or rad, after ``psd``).
+    """
     n_run = int(round(length_m / dx_m)) + 1
     n = synthesis_period_points(length_m, dx_m, band_m)
     return synthesise_periodic_profile(psd, n, dx_m, band_m, rng)[:n_run]
@@ -219,6 +309,24 @@ def irregularity_components(
     """The four independent components on s = 0..length: ``vertical`` z_v (m), ``cross_level`` Δh (m, left minus
     right), ``alignment`` y_a (m), ``gauge`` g (m), plus ``s``. Each has its own random stream spawned from the seed
     (order: vertical, cross-level, alignment, gauge), so the components are independent and individually reproducible.
+
+    Parameters
+    ----------
+    spec : str
+        ``"erri-low"``, ``"erri-high"``, ``"fra-1"`` .. ``"fra-6"``, ``"none"``, or the path of a CSV file.
+    length_m : float
+        Track length to cover from s = 0 [m].
+    seed : int, optional
+        Random seed.
+    dx_m : float, optional
+        Grid spacing [m].
+    band_m : tuple of float, optional
+        Wavelength band (shortest, longest) [m].
+
+    Returns
+    -------
+    dict of numpy.ndarray
+        The components [m] and ``s`` [m].
     """
     if spec not in SPEC_NAMES or spec == "none":
         raise InputError(f"unknown irregularity spectrum {spec!r}; valid: {', '.join(SPEC_NAMES)} or a CSV path")
@@ -252,6 +360,23 @@ def make_irregularity(
     ``"fra-1"`` .. ``"fra-6"`` (FRA classes, secondary), ``"none"`` (perfect track), or the path of a CSV file
     (see :func:`read_irregularity_csv`). ``length_m``: track length (m) to cover from s = 0; ``seed``: random seed;
     ``dx_m``: grid spacing (m); ``band_m``: (shortest, longest) wavelength in m, default 3-150 m.
+
+    Parameters
+    ----------
+    spec : str
+        ``"erri-low"``, ``"erri-high"``, ``"fra-1"`` .. ``"fra-6"``, ``"none"``, or the path of a CSV file.
+    length_m : float
+        Track length to cover from s = 0 [m].
+    seed : int, optional
+        Random seed.
+    dx_m : float, optional
+        Grid spacing [m].
+    band_m : tuple of float, optional
+        Wavelength band (shortest, longest) [m].
+
+    Returns
+    -------
+    TrackIrregularity
     """
     length_m = positive("length_m", length_m)
     dx_m = positive("dx_m", dx_m)
@@ -310,6 +435,19 @@ def read_irregularity_csv(path, length_m: float, dx_m: float = 0.05) -> TrackIrr
     to the right in the direction of travel; zero if absent). An optional header line names the columns (names may
     carry a unit suffix such as ``distance_m``); without a header the columns are taken in that order. Lines starting
     with ``#`` are comments. The file must cover [0, length_m]. Resampling is linear.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file (values in m).
+    length_m : float
+        Track length to cover from s = 0 [m].
+    dx_m : float, optional
+        Grid spacing of the resampled record [m].
+
+    Returns
+    -------
+    TrackIrregularity
     """
     length_m = positive("length_m", length_m)
     dx_m = positive("dx_m", dx_m)

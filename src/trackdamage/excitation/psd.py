@@ -79,6 +79,18 @@ def erri_vertical_psd(omega, level: str = "low") -> np.ndarray:
     """Vertical level PSD S_v(Ω) = A_v Ωc² / ((Ω²+Ωr²)(Ω²+Ωc²)), one-sided, m²/(rad/m).
 
     Source: ORE/ERRI B176 (1989) "German" vertical spectrum; constants above.
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    level : str, optional
+        Disturbance level, ``"low"`` or ``"high"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [m²/(rad/m)].
     """
     w2 = _omega(omega) ** 2
     a = _level(level).vertical
@@ -89,6 +101,18 @@ def erri_alignment_psd(omega, level: str = "low") -> np.ndarray:
     """Lateral alignment PSD S_a(Ω) = A_a Ωc² / ((Ω²+Ωr²)(Ω²+Ωc²)), one-sided, m²/(rad/m).
 
     Source: ORE/ERRI B176 (1989) "German" lateral spectrum with A_a (see module docstring for the A_a vs A_v question).
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    level : str, optional
+        Disturbance level, ``"low"`` or ``"high"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [m²/(rad/m)].
     """
     w2 = _omega(omega) ** 2
     a = _level(level).alignment
@@ -100,6 +124,18 @@ def erri_cross_level_psd(omega, level: str = "low") -> np.ndarray:
 
     The cross-level angle is φ = Δh/(2b) with Δh the height difference left minus right and b = 0.75 m; the height
     difference therefore has the PSD (2b)² S_c. Source: German spectra (ORE B176 family).
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    level : str, optional
+        Disturbance level, ``"low"`` or ``"high"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [rad²/(rad/m)].
     """
     w2 = _omega(omega) ** 2
     a = _level(level).vertical
@@ -112,6 +148,18 @@ def erri_gauge_psd(omega, level: str = "low") -> np.ndarray:
     """Gauge deviation PSD S_g(Ω) = A_g Ωc² Ω² / ((Ω²+Ωr²)(Ω²+Ωc²)(Ω²+Ωs²)), one-sided, m²/(rad/m).
 
     Source: German spectra (ORE B176 family); A_g not checked against the B176 report.
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    level : str, optional
+        Disturbance level, ``"low"`` or ``"high"``.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [m²/(rad/m)].
     """
     w2 = _omega(omega) ** 2
     a = _level(level).gauge
@@ -146,6 +194,18 @@ def fra_vertical_psd(omega, track_class: int) -> np.ndarray:
     """FRA vertical profile PSD S_v = k A_v Ωc² / (Ω²(Ω²+Ωc²)), one-sided, converted to m²/(rad/m).
 
     Source: FRA track classes as given by Hamid & Yang (1981) and used in TTB-2D/STEM. Diverges as Ω → 0: use a band.
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    track_class : int
+        FRA track class, 1 to 6.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [m²/(rad/m)].
     """
     w2 = _omega(omega) ** 2
     av, _, _ = _fra(track_class)
@@ -154,7 +214,20 @@ def fra_vertical_psd(omega, track_class: int) -> np.ndarray:
 
 
 def fra_alignment_psd(omega, track_class: int) -> np.ndarray:
-    """FRA alignment PSD S_a = k A_a Ωc² / (Ω²(Ω²+Ωc²)), one-sided, m²/(rad/m). A_a values are [M] (unverified)."""
+    """FRA alignment PSD S_a = k A_a Ωc² / (Ω²(Ω²+Ωc²)), one-sided, m²/(rad/m). A_a values are [M] (unverified).
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    track_class : int
+        FRA track class, 1 to 6.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [m²/(rad/m)].
+    """
     w2 = _omega(omega) ** 2
     _, aa, _ = _fra(track_class)
     with np.errstate(divide="ignore"):
@@ -165,6 +238,18 @@ def fra_cross_level_psd(omega, track_class: int) -> np.ndarray:
     """FRA cross-level (HEIGHT difference) PSD S_c = 4 k A_v Ωc² / ((Ω²+Ωc²)(Ω²+Ωs²)), one-sided, m²/(rad/m).
 
     Ωs values are [M] (unverified). The same form is used for gauge (:func:`fra_gauge_psd`).
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    track_class : int
+        FRA track class, 1 to 6.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [m²/(rad/m)].
     """
     w2 = _omega(omega) ** 2
     av, _, ws = _fra(track_class)
@@ -172,10 +257,34 @@ def fra_cross_level_psd(omega, track_class: int) -> np.ndarray:
 
 
 def fra_gauge_psd(omega, track_class: int) -> np.ndarray:
-    """FRA gauge PSD, same form as the cross-level one (Hamid & Yang), one-sided, m²/(rad/m). [M]."""
+    """FRA gauge PSD, same form as the cross-level one (Hamid & Yang), one-sided, m²/(rad/m). [M].
+
+    Parameters
+    ----------
+    omega : float or array_like
+        Spatial angular frequency Ω [rad/m].
+    track_class : int
+        FRA track class, 1 to 6.
+
+    Returns
+    -------
+    numpy.ndarray
+        One-sided PSD [m²/(rad/m)].
+    """
     return fra_cross_level_psd(omega, track_class)
 
 
 def wavelength_to_omega(wavelength_m: float) -> float:
-    """Spatial angular frequency Ω = 2π/λ, rad/m."""
+    """Spatial angular frequency Ω = 2π/λ, rad/m.
+
+    Parameters
+    ----------
+    wavelength_m : float
+        Wavelength λ [m].
+
+    Returns
+    -------
+    float
+        Ω [rad/m].
+    """
     return 2.0 * np.pi / float(wavelength_m)

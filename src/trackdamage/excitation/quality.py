@@ -70,6 +70,20 @@ def band_pass(signal, dx_m: float, band_m) -> np.ndarray:
     Ideal zero-phase band-pass by FFT of the even (mirror) extension of the record; see the module docstring for
     the filter and how it differs from EN 13848-1's. Needs λ_min ≥ 2 dx (Nyquist) and a record at least λ_max long.
     Returns an array of the same length and units as ``signal``; its mean is ~0 (the DC bin is outside every band).
+
+    Parameters
+    ----------
+    signal : array_like
+        Uniformly sampled record (any unit, e.g. m).
+    dx_m : float
+        Grid spacing [m].
+    band_m : tuple of float
+        Wavelength band (λ_min, λ_max) [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        Band-passed record, unit of ``signal``.
     """
     x = np.asarray(signal, dtype=float)
     if x.ndim != 1 or x.size < 2:
@@ -97,6 +111,20 @@ def band_standard_deviation(signal, dx_m: float, band_m) -> float:
     σ = √( (1/n) Σ (y_i − ȳ)² ) of the band-passed signal y (:func:`band_pass`), over the whole record: the SD of
     EN 13848-6 (there computed per track section, typically 200 m) for one section as long as the record. Use
     :data:`EN13848_BANDS_M` ``["D1"]`` / ``["D2"]`` for the EN 13848-1 ranges.
+
+    Parameters
+    ----------
+    signal : array_like
+        Uniformly sampled record (any unit, e.g. m).
+    dx_m : float
+        Grid spacing [m].
+    band_m : tuple of float
+        Wavelength band (λ_min, λ_max) [m].
+
+    Returns
+    -------
+    float
+        Standard deviation, unit of ``signal``.
     """
     return float(np.std(band_pass(signal, dx_m, band_m)))
 
@@ -134,6 +162,20 @@ def psd_band_rms(level: str, kind: str, band_m) -> float:
     (alignment of one rail, y_a ∓ g/2). Result in m. One-sided S per rad/m over Ω = 2π/λ_max .. 2π/λ_min (the
     synthesis's convention, :mod:`trackdamage.excitation.psd`), integrated by adaptive quadrature (QUADPACK).
     Spectra: ORE/ERRI B176 "German" forms as implemented in :mod:`trackdamage.excitation.psd`.
+
+    Parameters
+    ----------
+    level : str
+        ``"low"`` or ``"high"``.
+    kind : str
+        The irregularity component (list above).
+    band_m : tuple of float
+        Wavelength band (λ_min, λ_max) [m].
+
+    Returns
+    -------
+    float
+        RMS [m].
     """
     fn = _psd_of_kind(level, kind)
     lam_min, lam_max = _band(band_m)
@@ -177,7 +219,21 @@ def quality_classes() -> dict[str, Any]:
 
 def quality_class_row(parameter: str, band: str, speed_m_s: float) -> dict[str, Any] | None:
     """The table row for ``parameter`` (``"longitudinal_level"`` | ``"alignment"``), ``band`` (``"D1"``, ...) at
-    line speed ``speed_m_s`` (m/s), or ``None`` where the table has none (see :func:`quality_classes`)."""
+    line speed ``speed_m_s`` (m/s), or ``None`` where the table has none (see :func:`quality_classes`).
+
+    Parameters
+    ----------
+    parameter : str
+        ``"longitudinal_level"`` or ``"alignment"``.
+    band : str
+        Wavelength band name, e.g. ``"D1"``.
+    speed_m_s : float
+        Line speed [m/s].
+
+    Returns
+    -------
+    dict or None
+    """
     if parameter not in QUALITY_PARAMETERS:
         raise InputError(f"unknown track geometry parameter {parameter!r}; valid: {', '.join(QUALITY_PARAMETERS)}")
     v = positive("speed_m_s", speed_m_s)
@@ -194,6 +250,22 @@ def quality_class(parameter: str, band: str, sd_m: float, speed_m_s: float) -> s
 
     Class A is SD < first limit, then B, C, D up to their limits, E above the last (EN 13848-6:2014 as reproduced in
     the source named in the data file).
+
+    Parameters
+    ----------
+    parameter : str
+        ``"longitudinal_level"`` or ``"alignment"``.
+    band : str
+        Wavelength band name, e.g. ``"D1"``.
+    sd_m : float
+        Standard deviation of the parameter in the band [m].
+    speed_m_s : float
+        Line speed [m/s].
+
+    Returns
+    -------
+    str or None
+        ``"A"`` .. ``"E"``.
     """
     sd = finite("sd_m", sd_m)
     if sd < 0.0:
