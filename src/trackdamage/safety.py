@@ -39,7 +39,20 @@ Y_OVER_Q_LIMIT = 0.8
 
 def prudhomme_limit(static_axle_load: float, alpha: float = 1.0) -> float:
     """Prud'homme's track shift force limit (sum Y)_lim = alpha (10 kN + P0 / 3), in N for ``static_axle_load`` P0
-    in N (EN 14363:2016, 7.6; alpha = 1 for track of good condition)."""
+    in N (EN 14363:2016, 7.6; alpha = 1 for track of good condition).
+
+    Parameters
+    ----------
+    static_axle_load : float
+        Static axle load P0 [N].
+    alpha : float, optional
+        Prud'homme's factor α [1] (1 for ballasted track of good condition).
+
+    Returns
+    -------
+    float
+        (ΣY)_lim [N].
+    """
     P0 = positive("static axle load (N)", static_axle_load)
     return positive("alpha", alpha) * (10.0e3 + P0 / 3.0)
 
@@ -47,7 +60,20 @@ def prudhomme_limit(static_axle_load: float, alpha: float = 1.0) -> float:
 def nadal_limit(flange_angle_rad: float, mu: float) -> float:
     """Nadal's flange-climbing limit Y/Q = (tan δ − μ)/(1 + μ tan δ) (Nadal 1908; module docstring) for the flange
     contact angle δ (rad, in (0, π/2)) and the friction coefficient μ (>= 0). Negative when μ > tan δ (the wheel
-    cannot climb such a shallow flange by friction alone: any lateral force pulls it down)."""
+    cannot climb such a shallow flange by friction alone: any lateral force pulls it down).
+
+    Parameters
+    ----------
+    flange_angle_rad : float
+        Flange contact angle δ [rad], in (0, π/2).
+    mu : float
+        Coefficient of friction μ [1], >= 0.
+
+    Returns
+    -------
+    float
+        Y/Q limit [1].
+    """
     try:
         delta = float(flange_angle_rad)
         m = float(mu)
@@ -65,7 +91,18 @@ def nadal_limit(flange_angle_rad: float, mu: float) -> float:
 def max_flange_angle(table) -> float:
     """Steepest contact angle (rad) of the flange zone of a :class:`trackdamage.contact.tables.ContactTable` over
     the lateral shifts where the flange is in contact (unrolled plane ψ = 0, relative to the track plane): the δ of Nadal's
-    limit for that wheel/rail pair (S1002 on 60E2 1:40: 70.0°, the flank angle of the S1002 flange, EN 13715)."""
+    limit for that wheel/rail pair (S1002 on 60E2 1:40: 70.0°, the flank angle of the S1002 flange, EN 13715).
+
+    Parameters
+    ----------
+    table : ContactTable
+        Contact table of the wheel/rail pair.
+
+    Returns
+    -------
+    float
+        Steepest flange contact angle [rad].
+    """
     from .contact.tables import GAMMA, LIFT, NO_CONTACT_LIFT
 
     flange = table.unrolled[1]

@@ -185,5 +185,16 @@ def load_vehicle(name_or_path: str | Path = "ye2021_bobo_locomotive") -> dict[st
 
 
 def load_track(name_or_path: str | Path = "ye2021_moving_track") -> dict[str, Any]:
-    """The track parameter set ``name_or_path`` (shipped name or TOML path), validated (SI units)."""
+    """The track parameter set ``name_or_path`` (shipped name or TOML path), validated (SI units).
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path, optional
+        Name of a shipped track parameter set or path of a TOML file.
+
+    Returns
+    -------
+    dict
+        The validated parameter set (SI units).
+    """
     return load_parameter_set(name_or_path, TRACK_SCHEMA)

@@ -21,14 +21,34 @@ __all__ = ["Histories", "RunContext", "RunSummary", "SummaryKey", "SUMMARY_SCHEM
 
 
 def summarize(h, ctx, wall_s):
-    """:func:`trackdamage.postprocess.summary.summarize` (imported on first use)."""
+    """:func:`trackdamage.postprocess.summary.summarize` (imported on first use).
+
+    Parameters
+    ----------
+    h : Histories
+        The recorded histories of the run (SI units).
+    ctx : RunContext
+        The run's context (configuration, time step [s], wheel geometry [m]).
+    wall_s : float
+        Wall-clock time of the run [s].
+    """
     from .summary import summarize as _summarize
 
     return _summarize(h, ctx, wall_s)
 
 
 def to_dataset(h, ctx, summary):
-    """:func:`trackdamage.postprocess.dataset.to_dataset` (imported on first use)."""
+    """:func:`trackdamage.postprocess.dataset.to_dataset` (imported on first use).
+
+    Parameters
+    ----------
+    h : Histories
+        The recorded histories of the run (SI units).
+    ctx : RunContext
+        The run's context.
+    summary : dict
+        The run summary of :func:`summarize`.
+    """
     from .dataset import to_dataset as _to_dataset
 
     return _to_dataset(h, ctx, summary)

@@ -194,7 +194,17 @@ def entry(key: str) -> SummaryKey:
 
 
 def is_summary_key(key: str) -> bool:
-    """Whether ``key`` is a summary key or a ``_ci95`` companion of one."""
+    """Whether ``key`` is a summary key or a ``_ci95`` companion of one.
+
+    Parameters
+    ----------
+    key : str
+        A column or summary name.
+
+    Returns
+    -------
+    bool
+    """
     return key in _BY_KEY
 
 
@@ -324,11 +334,31 @@ class RunSummary:
         return {k: (dict(v) if isinstance(v, Mapping) else v) for k, v in self.values.items()}
 
     def unit(self, key: str) -> str:
-        """Unit of ``key`` as printed (:func:`unit`)."""
+        """Unit of ``key`` as printed (:func:`unit`).
+
+        Parameters
+        ----------
+        key : str
+            A summary key (e.g. ``"Q_max"``).
+
+        Returns
+        -------
+        str
+        """
         return unit(key)
 
     def entry(self, key: str) -> SummaryKey:
-        """Schema entry of ``key`` (:func:`entry`)."""
+        """Schema entry of ``key`` (:func:`entry`).
+
+        Parameters
+        ----------
+        key : str
+            A summary key (e.g. ``"Q_max"``).
+
+        Returns
+        -------
+        SummaryKey
+        """
         return entry(key)
 
     def __getitem__(self, key: str) -> Any:
@@ -345,7 +375,15 @@ class RunSummary:
         return ((k, v, unit(k)) for k, v in self.values.items())
 
     def get(self, key: str, default: Any = None) -> Any:
-        """``summary[key]`` or ``default``."""
+        """``summary[key]`` or ``default``.
+
+        Parameters
+        ----------
+        key : str
+            A summary key (e.g. ``"Q_max"``).
+        default : object, optional
+            Returned when ``key`` is absent.
+        """
         return self.values.get(key, default)
 
 

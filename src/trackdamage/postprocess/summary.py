@@ -62,7 +62,22 @@ def summarize(h: Histories, ctx: RunContext, wall_s: float) -> dict:
 
 def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
     """Summary of an engine II run: peak forces, T_s, T_cf, Y, Tgamma and R_cf (with and without spin), running
-    safety, inputs (parameters as :func:`summarize`)."""
+    safety, inputs (parameters as :func:`summarize`).
+
+    Parameters
+    ----------
+    h : Histories
+        The recorded histories of the run (SI units).
+    ctx : RunContext
+        The run's context (configuration, time step [s], wheel geometry [m]).
+    wall_s : float
+        Wall-clock time of the run [s].
+
+    Returns
+    -------
+    dict
+        Summary values, in the units of :mod:`trackdamage.postprocess.schema`.
+    """
     from ..damage.quasistatic import quasi_static_value
 
     t, period, keep = evaluation_window(h, ctx)
@@ -84,7 +99,22 @@ def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
 
 def vertical_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
     """Summary of an engine I run: peak forces, T_s, T_cf (Y_qst = 0), Tgamma = |Fx xi| and R_cf, inputs
-    (parameters as :func:`summarize`)."""
+    (parameters as :func:`summarize`).
+
+    Parameters
+    ----------
+    h : Histories
+        The recorded histories of the run (SI units).
+    ctx : RunContext
+        The run's context (configuration, time step [s], wheel geometry [m]).
+    wall_s : float
+        Wall-clock time of the run [s].
+
+    Returns
+    -------
+    dict
+        Summary values, in the units of :mod:`trackdamage.postprocess.schema`.
+    """
     t, period, keep = evaluation_window(h, ctx)
     Q = h.recorded("Q")
     out: dict = {"model": ctx.model}

@@ -119,6 +119,18 @@ def s1002_radius_increase(s_mm, derivatives: bool = False):
     F is the increase of the wheel radius (positive toward the flange).  Valid for -70 <= S <= 60.
     With ``derivatives=True`` returns (F, dF/dS, d²F/dS²) (dimensionless and 1/mm).
     Source: EN 13715 S1002 (coefficients of the DLR/Netter s1002 function).
+
+    Parameters
+    ----------
+    s_mm : float or array_like
+        Lateral coordinate S from the tape circle, toward the field side [mm], in [-70, 60].
+    derivatives : bool, optional
+        Also return dF/dS [1] and d²F/dS² [1/mm].
+
+    Returns
+    -------
+    numpy.ndarray or tuple of numpy.ndarray
+        F [mm] (and its derivatives).
     """
     s = np.atleast_1d(np.asarray(s_mm, dtype=float))
     if not np.all(np.isfinite(s)):
@@ -165,7 +177,20 @@ def _wheel_entry(name: str):
 
 
 def wheel_height(name: str, y):
-    """Wheel surface height z(y) and its derivatives (z, dz/dy [-], d²z/dy² [1/m]) in the package convention."""
+    """Wheel surface height z(y) and its derivatives (z, dz/dy [-], d²z/dy² [1/m]) in the package convention.
+
+    Parameters
+    ----------
+    name : str
+        Name of the built-in wheel profile.
+    y : float or array_like
+        Lateral wheel-profile coordinate from the tape circle, toward the field side [m].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        z [m], dz/dy [1], d²z/dy² [1/m].
+    """
     _, (fun, ymin, ymax) = _wheel_entry(name)
     ya = np.asarray(y, dtype=float)
     if np.any(ya < ymin - 1e-12) or np.any(ya > ymax + 1e-12):
@@ -174,7 +199,19 @@ def wheel_height(name: str, y):
 
 
 def wheel_profile(name: str = "S1002", n_points: int = 1301) -> Profile:
-    """Sampled built-in wheel profile (y, z) [m] from the flange back to the field-side end."""
+    """Sampled built-in wheel profile (y, z) [m] from the flange back to the field-side end.
+
+    Parameters
+    ----------
+    name : str, optional
+        Name of the built-in wheel profile.
+    n_points : int, optional
+        Number of sample points [1], at least 10.
+
+    Returns
+    -------
+    Profile
+    """
     key, (fun, ymin, ymax) = _wheel_entry(name)
     if int(n_points) < 10:
         raise InputError(f"n_points must be >= 10, got {n_points!r}")
@@ -184,7 +221,18 @@ def wheel_profile(name: str = "S1002", n_points: int = 1301) -> Profile:
 
 
 def s1002(n_points: int = 1301) -> Profile:
-    """The S1002 wheel profile (EN 13715) sampled at ``n_points`` points; see :func:`s1002_radius_increase`."""
+    """The S1002 wheel profile (EN 13715) sampled at ``n_points`` points; see :func:`s1002_radius_increase`.
+
+    Parameters
+    ----------
+    n_points : int, optional
+        Number of sample points [1].
+
+    Returns
+    -------
+    Profile
+        Coordinates in m.
+    """
     return wheel_profile("S1002", n_points)
 
 
@@ -257,6 +305,18 @@ def rail_head_height(name: str, y):
     """Upright rail head height z(y) and derivatives (z [m], dz/dy [-], d²z/dy² [1/m]), symmetric in y.
 
     Valid for |y| up to the end of the modelled flank (about 36.5 mm); EN 13674-1 head radii (module docstring).
+
+    Parameters
+    ----------
+    name : str
+        Name of the built-in rail profile.
+    y : float or array_like
+        Lateral coordinate from the crown [m].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        z [m], dz/dy [1], d²z/dy² [1/m].
     """
     key, (arcs, (yf, zf), y_end) = _rail_entry(name)
     ya = np.atleast_1d(np.asarray(y, dtype=float))
@@ -293,7 +353,19 @@ def rail_head_limits(name: str) -> float:
 
 
 def rail_profile(name: str = "60E1", n_points: int = 1201) -> Profile:
-    """Sampled built-in upright rail head (y, z) [m], crown at the origin, both halves."""
+    """Sampled built-in upright rail head (y, z) [m], crown at the origin, both halves.
+
+    Parameters
+    ----------
+    name : str, optional
+        Name of the built-in rail profile.
+    n_points : int, optional
+        Number of sample points [1], at least 10.
+
+    Returns
+    -------
+    Profile
+    """
     key, _ = _rail_entry(name)
     if int(n_points) < 10:
         raise InputError(f"n_points must be >= 10, got {n_points!r}")
@@ -304,10 +376,30 @@ def rail_profile(name: str = "60E1", n_points: int = 1201) -> Profile:
 
 
 def rail_60e1(n_points: int = 1201) -> Profile:
-    """60E1 (UIC60) rail head, upright (inclination is a track parameter)."""
+    """60E1 (UIC60) rail head, upright (inclination is a track parameter).
+
+    Parameters
+    ----------
+    n_points : int, optional
+        Number of sample points [1].
+
+    Returns
+    -------
+    Profile
+    """
     return rail_profile("60E1", n_points)
 
 
 def rail_60e2(n_points: int = 1201) -> Profile:
-    """60E2 rail head, upright (inclination is a track parameter)."""
+    """60E2 rail head, upright (inclination is a track parameter).
+
+    Parameters
+    ----------
+    n_points : int, optional
+        Number of sample points [1].
+
+    Returns
+    -------
+    Profile
+    """
     return rail_profile("60E2", n_points)

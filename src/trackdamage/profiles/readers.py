@@ -69,7 +69,22 @@ def _finish(p: Path, kind: str, ys: list, zs: list, scale: float, meta: dict) ->
 
 
 def read_two_column(path, kind: str | None = None, unit: str = "mm") -> Profile:
-    """Read a two-column ``y z`` text profile (``unit`` 'mm' or 'm'); see the module docstring."""
+    """Read a two-column ``y z`` text profile (``unit`` 'mm' or 'm'); see the module docstring.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The profile file.
+    kind : str, optional
+        ``"wheel"`` or ``"rail"``; default from the file.
+    unit : str, optional
+        Unit of the file's coordinates, ``"mm"`` or ``"m"``.
+
+    Returns
+    -------
+    Profile
+        Coordinates in m.
+    """
     if unit not in _UNITS:
         raise InputError(f"unit must be 'mm' or 'm', got {unit!r}")
     p, lines = _open_text(path)
@@ -86,7 +101,20 @@ def read_two_column(path, kind: str | None = None, unit: str = "mm") -> Profile:
 
 
 def read_simpack_profile(path, kind: str | None = None) -> Profile:
-    """Read a SIMPACK wheel (``.prw``) or rail (``.prr``) profile; see the module docstring."""
+    """Read a SIMPACK wheel (``.prw``) or rail (``.prr``) profile; see the module docstring.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The ``.prw`` or ``.prr`` file.
+    kind : str, optional
+        ``"wheel"`` or ``"rail"``; default from the file.
+
+    Returns
+    -------
+    Profile
+        Coordinates in m.
+    """
     p, lines = _open_text(path)
     meta: dict = {"format": "simpack"}
     ys, zs = [], []
@@ -136,7 +164,20 @@ def read_simpack_profile(path, kind: str | None = None) -> Profile:
 
 
 def read_miniprof_ban(path, kind: str | None = None) -> Profile:
-    """Read a MiniProf ``.ban`` profile (mm); see the module docstring."""
+    """Read a MiniProf ``.ban`` profile (mm); see the module docstring.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The ``.ban`` file (mm).
+    kind : str, optional
+        ``"wheel"`` or ``"rail"``; default from the file.
+
+    Returns
+    -------
+    Profile
+        Coordinates in m.
+    """
     p, lines = _open_text(path)
     kind = _kind(kind, p)
     meta: dict = {"format": "miniprof"}
@@ -174,7 +215,22 @@ def read_miniprof_ban(path, kind: str | None = None) -> Profile:
 
 
 def read_profile(path, kind: str | None = None, unit: str = "mm") -> Profile:
-    """Read a profile file, choosing the reader by extension (.prw/.prr SIMPACK, .ban MiniProf, else two-column)."""
+    """Read a profile file, choosing the reader by extension (.prw/.prr SIMPACK, .ban MiniProf, else two-column).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The profile file.
+    kind : str, optional
+        ``"wheel"`` or ``"rail"``; default from the file.
+    unit : str, optional
+        Unit of a two-column file, ``"mm"`` or ``"m"``.
+
+    Returns
+    -------
+    Profile
+        Coordinates in m.
+    """
     ext = Path(path).suffix.lower()
     if ext == ".prw":
         return read_simpack_profile(path, kind or "wheel")

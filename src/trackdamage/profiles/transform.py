@@ -21,6 +21,21 @@ def transform(profile: Profile, mirror_y: bool = False, flip_z: bool = False, sh
     """Return a copy in the package frame: y -> -y if ``mirror_y``, z -> -z if ``flip_z``, then add the shifts [m].
 
     Points are re-ordered by increasing y when that makes them monotonic.
+
+    Parameters
+    ----------
+    profile : Profile
+        The profile (coordinates in m).
+    mirror_y : bool, optional
+        Negate y.
+    flip_z : bool, optional
+        Negate z.
+    shift_y, shift_z : float, optional
+        Shifts added to y and z [m].
+
+    Returns
+    -------
+    Profile
     """
     y = np.array(profile.y)
     z = np.array(profile.z)
@@ -40,6 +55,18 @@ def rotate_points(y, z, angle: float):
 
     In the package frame (y toward the field side, z up) a positive angle tilts a rail's top toward the track
     centre, which is how rails are inclined.
+
+    Parameters
+    ----------
+    y, z : array_like
+        Point coordinates [m].
+    angle : float
+        Rotation angle [rad].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Rotated y, z [m].
     """
     c, s = math.cos(angle), math.sin(angle)
     y = np.asarray(y, dtype=float)
@@ -52,6 +79,17 @@ def incline(profile: Profile, inclination: float) -> Profile:
 
     The rotation is about the crown (origin).  Rail inclination is a track parameter (EN 13230/13674 practice:
     1:40 in central Europe, 1:20 in the UK and Sweden).
+
+    Parameters
+    ----------
+    profile : Profile
+        Upright rail profile (coordinates in m).
+    inclination : float
+        Inclination as a slope [1], |inclination| <= 0.2.
+
+    Returns
+    -------
+    Profile
     """
     t = finite("inclination", inclination)
     if abs(t) > 0.2:
@@ -67,6 +105,18 @@ def surface_curvature(y, z, convex_up: bool = True) -> np.ndarray:
     ``kappa = ± z'' / (1 + z'^2)^1.5``; with ``convex_up=True`` (a rail) a head bulging upward is positive, with
     ``convex_up=False`` (a wheel, which bulges downward) a downward bulge is positive.  Differentiate sampled
     measured data only after smoothing; for built-ins use the analytic derivatives.
+
+    Parameters
+    ----------
+    y, z : array_like
+        Samples of the curve z(y) [m].
+    convex_up : bool, optional
+        True for a rail (upward bulge positive), False for a wheel.
+
+    Returns
+    -------
+    numpy.ndarray
+        Curvature [1/m].
     """
     y = np.asarray(y, dtype=float)
     z = np.asarray(z, dtype=float)
