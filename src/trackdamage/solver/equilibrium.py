@@ -24,7 +24,22 @@ JACOBIAN_STEP = 1e-8
 
 def static_residual(model: Model, q: np.ndarray, pure_python: bool = False) -> np.ndarray:
     """Generalised force (N or N m) at rest in configuration ``q`` with the model's current slots (zero at static
-    equilibrium)."""
+    equilibrium).
+
+    Parameters
+    ----------
+    model : Model
+        The configured model.
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad].
+    pure_python : bool, optional
+        Use the pure-Python twins of the kernel and the stepper.
+
+    Returns
+    -------
+    numpy.ndarray
+        (ndof,) generalised forces [N or N m].
+    """
     kern = model.variant.kernel(pure_python)
     step = stepper if not pure_python else _pure_stepper()
     out = np.empty(model.ndof)

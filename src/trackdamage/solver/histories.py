@@ -40,11 +40,31 @@ class Histories:
     record: tuple[str, ...]
 
     def output(self, name: str) -> np.ndarray:
-        """Decimated wheel output ``name`` (one of ``outputs``), shape (n_out, nw), SI units."""
+        """Decimated wheel output ``name`` (one of ``outputs``), shape (n_out, nw), SI units.
+
+        Parameters
+        ----------
+        name : str
+            One of ``outputs``.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         return self.w[:, :, _column(name, self.outputs, "output")]
 
     def recorded(self, name: str) -> np.ndarray:
-        """Per-step wheel quantity ``name`` (one of ``record``), shape (n_steps, nw), SI units."""
+        """Per-step wheel quantity ``name`` (one of ``record``), shape (n_steps, nw), SI units.
+
+        Parameters
+        ----------
+        name : str
+            One of ``record``.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         return self.full[:, :, _column(name, self.record, "recorded quantity")]
 
 

@@ -35,6 +35,8 @@ def integrate(model: Model, q0: np.ndarray, v0: np.ndarray, n_steps: int, dt: fl
         Keep every n-th step of the state and all wheel outputs (the recorded outputs are kept at every step).
     progress : callable, optional
         ``progress(done, total)`` between chunks of ``chunk_steps`` steps.
+    chunk_steps : int, optional
+        Number of steps per compiled call.
     pure_python : bool
         Run the pure-Python twins of the kernel and the stepper (tests).
     hold_mode : int, optional

@@ -27,11 +27,25 @@ globals().update(COMMON_FLOATS.constants() | COMMON_INTS.constants() | COMMON_WH
 if PURE:
 
     def jit(f):
+        """The identity: the pure-Python twin runs ``f`` uncompiled.
+
+        Parameters
+        ----------
+        f : function
+            A kernel function.
+        """
         return f
 else:
     from numba import njit
 
     def jit(f):
+        """``f`` compiled by ``numba.njit(cache=True)``.
+
+        Parameters
+        ----------
+        f : function
+            A kernel function.
+        """
         return njit(cache=True)(f)
 
 
@@ -40,7 +54,20 @@ def kernel_toolkit(pure: bool, kernel_file: str):
 
     ``jit`` is ``numba.njit(cache=True)`` (identity when ``pure``), ``fastsim`` the compiled FASTSIM (its Python twin
     when ``pure``) and ``common`` this module (its pure twin when ``pure``). Compiled kernels also drop their numba
-    cache when FASTSIM or this module changed, since numba keys the cache on the kernel's own file only."""
+    cache when FASTSIM or this module changed, since numba keys the cache on the kernel's own file only.
+
+    Parameters
+    ----------
+    pure : bool
+        Return the pure-Python twins.
+    kernel_file : str
+        Path of the kernel module's source file.
+
+    Returns
+    -------
+    tuple
+        ``(jit, fastsim, common)``.
+    """
     if pure:
         from ..contact.fastsim import fastsim_py
         from .reference import pure_python_kernel
@@ -57,7 +84,15 @@ def kernel_toolkit(pure: bool, kernel_file: str):
 
 def invalidate_stale_cache(kernel_file: str, dependencies: tuple[str, ...]) -> None:
     """Drop the numba cache files of the kernel in ``kernel_file`` when it or any of ``dependencies`` (paths
-    relative to the ``trackdamage`` package) changed since the cache was written."""
+    relative to the ``trackdamage`` package) changed since the cache was written.
+
+    Parameters
+    ----------
+    kernel_file : str
+        Path of the kernel module's source file.
+    dependencies : tuple of str
+        Source files the kernel calls, relative to the ``trackdamage`` package.
+    """
     import hashlib
     import pathlib
 
@@ -84,7 +119,32 @@ def element_forces(q, v, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, acc
 
     Element e measures d = sum_j coef[e, j] q[idx[e, j]] (idx < 0 ends the list) and its rate d'; its force is
     f = k d + c d', plus kb (r - clr) sign(r) where r = d - ref exceeds the clearance clr (bump stop). The force acts
-    on each coordinate along -coef[e, j] (virtual work)."""
+    on each coordinate along -coef[e, j] (virtual work).
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad].
+    v : numpy.ndarray
+        Generalised velocities (ndof,) [m/s or rad/s].
+    el_idx : numpy.ndarray
+        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
+    el_coef : numpy.ndarray
+        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
+        rotation).
+    el_k : numpy.ndarray
+        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
+    el_c : numpy.ndarray
+        (nel,) element dampings [N s/m, or N m s/rad].
+    el_ref : numpy.ndarray
+        (nel,) reference measure of the bump stops [m or rad].
+    el_clr : numpy.ndarray
+        (nel,) bump-stop clearances around the reference [m or rad].
+    el_kb : numpy.ndarray
+        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
+    acc : numpy.ndarray
+        (ndof,) generalised-force accumulator [N or N m], updated in place.
+    """
     nel = el_k.shape[0]
     ncoef = el_idx.shape[1]
     for e in range(nel):
@@ -115,7 +175,26 @@ def element_forces(q, v, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, acc
 @jit
 def rk4_update(q, v, v2, v3, v4, a1, a2, a3, a4, dt):
     """Classical RK4 combination in place: q += dt/6 (v + 2 v2 + 2 v3 + v4), v += dt/6 (a1 + 2 a2 + 2 a3 + a4)
-    (v, v2, v3, v4 and a1..a4 the stage rates). Returns True if any new value is not finite (divergence)."""
+    (v, v2, v3, v4 and a1..a4 the stage rates). Returns True if any new value is not finite (divergence).
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad]. Updated in place.
+    v : numpy.ndarray
+        Generalised velocities (ndof,) [m/s or rad/s]. Updated in place.
+    v2, v3, v4 : numpy.ndarray
+        Velocities of RK stages 2 to 4 [m/s or rad/s].
+    a1, a2, a3, a4 : numpy.ndarray
+        Accelerations of the four RK stages [m/s² or rad/s²].
+    dt : float
+        Time step [s].
+
+    Returns
+    -------
+    bool
+        True if a new value is not finite.
+    """
     bad = False
     for i in range(q.shape[0]):
         q[i] += dt / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i])
@@ -127,7 +206,26 @@ def rk4_update(q, v, v2, v3, v4, a1, a2, a3, a4, dt):
 
 @jit
 def interp_uniform(arr, x0, dx, n, x):
-    """Linear interpolation on a uniform grid (clamped at the ends); returns (value, slope)."""
+    """Linear interpolation on a uniform grid (clamped at the ends); returns (value, slope).
+
+    Parameters
+    ----------
+    arr : numpy.ndarray
+        Tabulated values (any unit).
+    x0 : float
+        Abscissa of the first point (unit of x, e.g. m).
+    dx : float
+        Grid step (unit of x).
+    n : int
+        Number of points.
+    x : float
+        Abscissa of the look-up.
+
+    Returns
+    -------
+    tuple of float
+        Value (unit of ``arr``) and slope (unit of ``arr`` per unit of x).
+    """
     u = (x - x0) / dx
     if u <= 0.0:
         return arr[0], 0.0
@@ -143,7 +241,24 @@ def interp_uniform(arr, x0, dx, n, x):
 def grid_cell(x0, dx, n, x):
     """Cell of ``x`` on the uniform grid x0 + i dx (n points) for linear interpolation: (i, i1, f, inside) with
     x = x0 + (i + f) dx, i1 = i + 1 (i1 = i for a one-point grid); clamped at the ends, where ``inside`` is False
-    (zero slope)."""
+    (zero slope).
+
+    Parameters
+    ----------
+    x0 : float
+        Abscissa of the first point (unit of x, e.g. m).
+    dx : float
+        Grid step (unit of x).
+    n : int
+        Number of points.
+    x : float
+        Abscissa of the look-up.
+
+    Returns
+    -------
+    tuple
+        ``(i, i1, f, inside)``; ``f`` in [0, 1].
+    """
     if n < 2:
         return 0, 0, 0.0, False
     u = (x - x0) / dx
@@ -158,7 +273,26 @@ def grid_cell(x0, dx, n, x):
 @jit
 def bilinear(arr, j, j1, g, i, i1, f):
     """Bilinear interpolation of ``arr[j.., i..]`` (rows j, j1 with fraction g; columns i, i1 with fraction f), and
-    the differences along both axes: (value, d/d(column) per cell, d/d(row) per cell)."""
+    the differences along both axes: (value, d/d(column) per cell, d/d(row) per cell).
+
+    Parameters
+    ----------
+    arr : numpy.ndarray
+        2-D table (any unit).
+    j, j1 : int
+        The two rows.
+    g : float
+        Fraction between the rows [1].
+    i, i1 : int
+        The two columns.
+    f : float
+        Fraction between the columns [1].
+
+    Returns
+    -------
+    tuple of float
+        Value and the differences per cell along the columns and the rows (unit of ``arr``).
+    """
     a00 = arr[j, i]
     a01 = arr[j, i1]
     a10 = arr[j1, i]
@@ -174,7 +308,32 @@ def hermite_roll(val, der, p0, dp, nr, psi, i0, i1, f):
     too: linear along the columns (i0, i1, fraction f), cubic Hermite along the roll planes (p0 + j dp), so that the
     value's roll derivative is continuous and equals ``der`` at every plane; beyond the outer planes (or with one
     plane) linear extrapolation with the edge plane's derivative. Returns (value, d/d(column) per cell,
-    d/d(roll) per rad). Cubic Hermite: de Boor, *A Practical Guide to Splines* (1978), ch. IV."""
+    d/d(roll) per rad). Cubic Hermite: de Boor, *A Practical Guide to Splines* (1978), ch. IV.
+
+    Parameters
+    ----------
+    val : numpy.ndarray
+        (n_roll, n) field (unit of the field, e.g. m).
+    der : numpy.ndarray
+        (n_roll, n) its derivative along the roll axis [unit per rad].
+    p0 : float
+        Roll angle of the first plane [rad].
+    dp : float
+        Spacing of the roll planes [rad].
+    nr : int
+        Number of roll planes.
+    psi : float
+        Roll angle of the look-up [rad].
+    i0, i1 : int
+        The two columns.
+    f : float
+        Fraction between the columns [1].
+
+    Returns
+    -------
+    tuple of float
+        Value, difference per column cell, derivative per rad.
+    """
     u = 0.0
     j = 0
     outside = True
@@ -210,7 +369,28 @@ def hermite_roll(val, der, p0, dp, nr, psi, i0, i1, f):
 @jit
 def interp_periodic(arr, x0, dx, n, period, x):
     """Value and slope at x of a function periodic in ``period``, tabulated uniformly from x0 on one period's
-    window [-period/2, period/2) (clamped to the end values outside the table)."""
+    window [-period/2, period/2) (clamped to the end values outside the table).
+
+    Parameters
+    ----------
+    arr : numpy.ndarray
+        Values over one period (any unit).
+    x0 : float
+        Abscissa of the first point (unit of x, e.g. m).
+    dx : float
+        Grid step (unit of x).
+    n : int
+        Number of points.
+    period : float
+        Period (unit of x).
+    x : float
+        Abscissa of the look-up.
+
+    Returns
+    -------
+    tuple of float
+        Value and slope.
+    """
     u = x - period * math.floor((x + 0.5 * period) / period)
     return interp_uniform(arr, x0, dx, n, u)
 
@@ -218,7 +398,20 @@ def interp_periodic(arr, x0, dx, n, period, x):
 @jit
 def ramp_weights(t, P):
     """Fade-in of the track irregularity over [0, RAMP_T] (the run starts from static equilibrium on perfect
-    track): the weight w(t) = (1 - cos(pi t / RAMP_T)) / 2 and its rate; (1, 0) from RAMP_T on."""
+    track): the weight w(t) = (1 - cos(pi t / RAMP_T)) / 2 and its rate; (1, 0) from RAMP_T on.
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    P : numpy.ndarray
+        Float slots (``RAMP_T`` in s).
+
+    Returns
+    -------
+    tuple of float
+        Weight w [1] and its rate [1/s].
+    """
     if t < P[P_RAMP_T]:
         return (0.5 * (1.0 - math.cos(math.pi * t / P[P_RAMP_T])),
                 0.5 * math.pi / P[P_RAMP_T] * math.sin(math.pi * t / P[P_RAMP_T]))
@@ -229,7 +422,32 @@ def ramp_weights(t, P):
 def wheel_defect(w, t, spin, P, IP, WI, WF, dtab):
     """Wheel-centre drop (m) of wheel ``w``'s defect and its slope d(drop)/d(rolled) at time t, the wheelset's spin
     DOF at ``spin`` (rad): rolled = DEF_PHASE + V t + R0 spin on the wheel's periodic table
-    (:mod:`trackdamage.defects`); (0, 0) for a round wheel, before DEF_ON or with the defects off."""
+    (:mod:`trackdamage.defects`); (0, 0) for a round wheel, before DEF_ON or with the defects off.
+
+    Parameters
+    ----------
+    w : int
+        Wheel index.
+    t : float
+        Time [s].
+    spin : float
+        Spin coordinate of the wheelset [rad].
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    WI : numpy.ndarray
+        Int per-wheel slots.
+    WF : numpy.ndarray
+        Float per-wheel slots (SI units).
+    dtab : numpy.ndarray
+        Wheel-centre drop tables [m].
+
+    Returns
+    -------
+    tuple of float
+        Drop [m] and slope d(drop)/d(rolled) [1].
+    """
     idef = WI[w, W_DEF]
     V = P[P_V]
     if idef < 0 or IP[I_DEFECTS_ON] == 0 or V * t < P[P_DEF_ON]:

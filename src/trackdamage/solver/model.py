@@ -48,7 +48,13 @@ class Model:
         return [w.name for w in self.wheels]
 
     def set(self, **slots: float) -> None:
-        """Set float (``P``) or int (``IP``) slots by name, e.g. ``model.set(V=25.0, NX=8)``."""
+        """Set float (``P``) or int (``IP``) slots by name, e.g. ``model.set(V=25.0, NX=8)``.
+
+        Parameters
+        ----------
+        **slots : float or int
+            Slot values by name, in the slot's unit (SI, :mod:`trackdamage.solver.slots`).
+        """
         for name, value in slots.items():
             if name in self.variant.floats.names:
                 self.P[self.variant.floats.index(name)] = value
@@ -58,19 +64,66 @@ class Model:
                 raise KeyError(f"variant {self.variant.name!r} has no slot {name!r}")
 
     def get(self, name: str) -> float:
-        """The value of a float or int slot."""
+        """The value of a float or int slot.
+
+        Parameters
+        ----------
+        name : str
+            Slot name.
+
+        Returns
+        -------
+        float
+            The value, in the slot's unit (SI).
+        """
         if name in self.variant.floats.names:
             return float(self.P[self.variant.floats.index(name)])
         return int(self.IP[self.variant.ints.index(name)])
 
     def wheel_int(self, w: int, name: str) -> int:
+        """Per-wheel int slot ``name`` of wheel ``w``.
+
+        Parameters
+        ----------
+        w : int
+            Wheel index.
+        name : str
+            Slot name.
+
+        Returns
+        -------
+        int
+            The value, in the slot's unit (SI).
+        """
         return int(self.WI[w, self.variant.wheel_ints.index(name)])
 
     def wheel_float(self, w: int, name: str) -> float:
+        """Per-wheel float slot ``name`` of wheel ``w``.
+
+        Parameters
+        ----------
+        w : int
+            Wheel index.
+        name : str
+            Slot name.
+
+        Returns
+        -------
+        float
+            The value, in the slot's unit (SI).
+        """
         return float(self.WF[w, self.variant.wheel_floats.index(name)])
 
     def set_wheel(self, w: int, **cols: float) -> None:
-        """Set per-wheel columns of wheel index ``w`` by name."""
+        """Set per-wheel columns of wheel index ``w`` by name.
+
+        Parameters
+        ----------
+        w : int
+            Wheel index.
+        **cols : float
+            Per-wheel slot values by name, in the slot's unit (SI).
+        """
         for name, value in cols.items():
             if name in self.variant.wheel_floats.names:
                 self.WF[w, self.variant.wheel_floats.index(name)] = value
@@ -79,7 +132,21 @@ class Model:
 
     def set_layout(self, s0: float, ds: float, rows: dict[str, np.ndarray], s_start: float, ramp_time: float) -> None:
         """Track layout tables on the uniform grid s0 + i ds (m): the rows the variant reads (``layout_rows``; a
-        missing row is zero), the leading wheelset's track position at t = 0 and the irregularity fade-in time (s)."""
+        missing row is zero), the leading wheelset's track position at t = 0 and the irregularity fade-in time (s).
+
+        Parameters
+        ----------
+        s0 : float
+            Track position of the first grid point [m].
+        ds : float
+            Grid step [m].
+        rows : dict of numpy.ndarray
+            Layout rows by name (irregularities [m], curvature [1/m], cant [rad]).
+        s_start : float
+            Track position of the leading wheelset at t = 0 [m].
+        ramp_time : float
+            Fade-in time of the irregularity [s].
+        """
         n = len(next(iter(rows.values())))
         table = np.zeros((len(self.variant.layout_rows), n))
         for i, name in enumerate(self.variant.layout_rows):
@@ -93,7 +160,17 @@ class Model:
     def set_defects(self, tables: dict[int, object], phase: float, active_from: float) -> None:
         """Wheel defect tables (wheel index -> table with ``x0``, ``ds``, ``period`` and ``drop``, e.g.
         :class:`trackdamage.defects.DefectTable`), the rolled distance at t = 0 and the travelled distance from
-        which they act."""
+        which they act.
+
+        Parameters
+        ----------
+        tables : dict of int to DefectTable
+            Wheel index -> defect table (``x0``, ``ds``, ``period`` in m; ``drop`` in m).
+        phase : float
+            Rolled distance of the wheels at t = 0 [m].
+        active_from : float
+            Travelled distance from which the defects act [m].
+        """
         n = max([len(t.drop) for t in tables.values()], default=2)
         dtab = np.zeros((max(len(tables), 1), n))
         for w in range(len(self.wheels)):
@@ -118,7 +195,24 @@ class Model:
 
 def external_forces(dm: DofMap, bodies, gravity: float, torques: dict[str, float] | None):
     """Constant generalised forces: weight on every body's z DOF, and drive torques on the named wheelsets' spin
-    DOF, reacted on the pitch of ``"<wheelset>:reaction"`` where given. Returns (fext, fgrav: weight only)."""
+    DOF, reacted on the pitch of ``"<wheelset>:reaction"`` where given. Returns (fext, fgrav: weight only).
+
+    Parameters
+    ----------
+    dm : DofMap
+        The model's coordinates.
+    bodies : list of Body
+        The bodies (masses in kg).
+    gravity : float
+        Gravitational acceleration [m/s²].
+    torques : dict of str to float or None
+        Drive torque per wheelset name [N m].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``fext`` and ``fgrav`` [N or N m].
+    """
     fext = np.zeros(dm.ndof)
     for b in bodies:
         i = dm.index(b.name, "z")
@@ -176,7 +270,15 @@ def build_model(variant: ModelVariant, bodies: list[Body], elements: list[ForceE
 
 
 def configure(model: Model, setup: RunSetup) -> None:
-    """The common physical slots from ``setup``, then the variant's own (``variant.configure``)."""
+    """The common physical slots from ``setup``, then the variant's own (``variant.configure``).
+
+    Parameters
+    ----------
+    model : Model
+        The model to configure (its slots are set in place).
+    setup : RunSetup
+        The run's physical setup (SI units).
+    """
     c = setup.contact
     model.set(V=setup.speed, R0=setup.wheel_radius, CC=c["contact_damping"], MU=c["friction_coefficient"],
               DMAX=setup.max_penetration, G=setup.nominal.G, ELLIPTIC=1 if c["elliptic_bound"] else 0)

@@ -41,7 +41,17 @@ class SlotTable:
             raise ValueError(f"slot table {self.prefix}: duplicate slots {dup}")
 
     def index(self, name: str) -> int:
-        """Position of slot ``name``; KeyError naming the valid slots if there is none."""
+        """Position of slot ``name``; KeyError naming the valid slots if there is none.
+
+        Parameters
+        ----------
+        name : str
+            Slot name.
+
+        Returns
+        -------
+        int
+        """
         for i, s in enumerate(self.slots):
             if s.name == name:
                 return i
@@ -61,7 +71,17 @@ class SlotTable:
         return out
 
     def extended(self, *slots: Slot) -> "SlotTable":
-        """This table followed by ``slots``."""
+        """This table followed by ``slots``.
+
+        Parameters
+        ----------
+        *slots : Slot
+            Slots appended to the table.
+
+        Returns
+        -------
+        SlotTable
+        """
         return SlotTable(self.prefix, self.size_name, self.slots + tuple(slots))
 
     def markdown(self) -> str:
@@ -72,7 +92,21 @@ class SlotTable:
 
 
 def table(prefix: str, size_name: str, *slots: tuple[str, str, str]) -> SlotTable:
-    """A :class:`SlotTable` from (name, unit, meaning) triples."""
+    """A :class:`SlotTable` from (name, unit, meaning) triples.
+
+    Parameters
+    ----------
+    prefix : str
+        Prefix of the index constants (e.g. ``"P_"``).
+    size_name : str
+        Name of the size constant.
+    *slots : tuple of str
+        (name, unit, meaning) triples.
+
+    Returns
+    -------
+    SlotTable
+    """
     return SlotTable(prefix, size_name, tuple(Slot(*s) for s in slots))
 
 

@@ -78,7 +78,87 @@ def run_chunk(rhs, q, v, t0, n_steps, dt, out_every, step0, rec_cols, delta_col,
               el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF, out_q, out_t,
               out_w, full_w, hold):
     """Advance (q, v) in place by ``n_steps`` RK4 steps of ``dt`` from t0 (module docstring for the recording);
-    ``step0`` is the global index of the first step. Returns (status, steps done, samples recorded)."""
+    ``step0`` is the global index of the first step. Returns (status, steps done, samples recorded).
+
+    Parameters
+    ----------
+    rhs : numba FunctionType
+        The variant's compiled right-hand side (signature :data:`RHS_SIGNATURE`).
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad]. Updated in place.
+    v : numpy.ndarray
+        Generalised velocities (ndof,) [m/s or rad/s]. Updated in place.
+    t0 : float
+        Time at the start of the chunk [s].
+    n_steps : int
+        Number of steps.
+    dt : float
+        Time step [s].
+    out_every : int
+        Keep the state and outputs every ``out_every``-th global step.
+    step0 : int
+        Global index of the first step.
+    rec_cols : numpy.ndarray
+        Wheel-output columns recorded at every step.
+    delta_col : int
+        Wheel-output column of the tread approach.
+    dmax : float
+        Approach beyond which the run stops [m].
+    hold_mode : int
+        Creep update between RK stages: 0, 1 or 2 (module docstring).
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    minv : numpy.ndarray
+        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
+    fext : numpy.ndarray
+        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
+    el_idx : numpy.ndarray
+        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
+    el_coef : numpy.ndarray
+        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
+        rotation).
+    el_k : numpy.ndarray
+        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
+    el_c : numpy.ndarray
+        (nel,) element dampings [N s/m, or N m s/rad].
+    el_ref : numpy.ndarray
+        (nel,) reference measure of the bump stops [m or rad].
+    el_clr : numpy.ndarray
+        (nel,) bump-stop clearances around the reference [m or rad].
+    el_kb : numpy.ndarray
+        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
+    WI : numpy.ndarray
+        (nw, NWI) int64 per-wheel slots.
+    WF : numpy.ndarray
+        (nw, NWF) float per-wheel slots (SI units).
+    layout : numpy.ndarray
+        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
+    dtab : numpy.ndarray
+        Wheel-centre drop tables of the defects [m].
+    tab : numpy.ndarray
+        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
+    AI : numpy.ndarray
+        Auxiliary int64 per-body table of the variant.
+    AF : numpy.ndarray
+        Auxiliary float per-body table of the variant.
+    hold : numpy.ndarray
+        Creep forces held between RK stages [N, N m].
+    out_q : numpy.ndarray
+        Decimated states, written in place [m or rad, m/s or rad/s].
+    out_t : numpy.ndarray
+        Their times [s], written in place.
+    out_w : numpy.ndarray
+        Decimated wheel outputs (SI units), written in place.
+    full_w : numpy.ndarray
+        Per-step recorded wheel outputs (SI units), written in place.
+
+    Returns
+    -------
+    tuple of int
+        Status, steps done, samples recorded.
+    """
     ndof = q.shape[0]
     nw = WI.shape[0]
     nout = out_w.shape[2]
@@ -141,7 +221,63 @@ def run_chunk(rhs, q, v, t0, n_steps, dt, out_every, step0, rec_cols, delta_col,
 def evaluate(rhs, q, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab,
              tab, AI, AF, hold, out, wout):
     """Generalised accelerations ``out`` and wheel outputs ``wout`` at rest (v = 0, t = 0), the forces the static
-    solver balances (the caller switches creep, defects and irregularity off). Returns the rhs status."""
+    solver balances (the caller switches creep, defects and irregularity off). Returns the rhs status.
+
+    Parameters
+    ----------
+    rhs : numba FunctionType
+        The variant's compiled right-hand side (signature :data:`RHS_SIGNATURE`).
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad].
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    minv : numpy.ndarray
+        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
+    fext : numpy.ndarray
+        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
+    el_idx : numpy.ndarray
+        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
+    el_coef : numpy.ndarray
+        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
+        rotation).
+    el_k : numpy.ndarray
+        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
+    el_c : numpy.ndarray
+        (nel,) element dampings [N s/m, or N m s/rad].
+    el_ref : numpy.ndarray
+        (nel,) reference measure of the bump stops [m or rad].
+    el_clr : numpy.ndarray
+        (nel,) bump-stop clearances around the reference [m or rad].
+    el_kb : numpy.ndarray
+        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
+    WI : numpy.ndarray
+        (nw, NWI) int64 per-wheel slots.
+    WF : numpy.ndarray
+        (nw, NWF) float per-wheel slots (SI units).
+    layout : numpy.ndarray
+        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
+    dtab : numpy.ndarray
+        Wheel-centre drop tables of the defects [m].
+    tab : numpy.ndarray
+        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
+    AI : numpy.ndarray
+        Auxiliary int64 per-body table of the variant.
+    AF : numpy.ndarray
+        Auxiliary float per-body table of the variant.
+    hold : numpy.ndarray
+        Creep forces held between RK stages [N, N m].
+    out : numpy.ndarray
+        (ndof,) generalised accelerations, written in place [m/s² or rad/s²].
+    wout : numpy.ndarray
+        (nw, n_outputs) wheel outputs, written in place (SI units).
+
+    Returns
+    -------
+    int
+        The rhs status.
+    """
     v = np.zeros(q.shape[0])
     return rhs(q, v, 0.0, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
                dtab, tab, AI, AF, out, wout, hold, False)
@@ -151,7 +287,65 @@ def evaluate(rhs, q, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_
 def static_jacobian(rhs, q, h, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout,
                     dtab, tab, AI, AF, hold, J, wout):
     """Central-difference Jacobian J[i, j] = (r_i(q + h e_j) - r_i(q - h e_j)) / 2h of the generalised force at rest
-    r = acc / minv (the static solver's residual), all columns in one compiled call. Returns the worst rhs status."""
+    r = acc / minv (the static solver's residual), all columns in one compiled call. Returns the worst rhs status.
+
+    Parameters
+    ----------
+    rhs : numba FunctionType
+        The variant's compiled right-hand side (signature :data:`RHS_SIGNATURE`).
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad].
+    h : float
+        Finite-difference step [m or rad].
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    minv : numpy.ndarray
+        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
+    fext : numpy.ndarray
+        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
+    el_idx : numpy.ndarray
+        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
+    el_coef : numpy.ndarray
+        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
+        rotation).
+    el_k : numpy.ndarray
+        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
+    el_c : numpy.ndarray
+        (nel,) element dampings [N s/m, or N m s/rad].
+    el_ref : numpy.ndarray
+        (nel,) reference measure of the bump stops [m or rad].
+    el_clr : numpy.ndarray
+        (nel,) bump-stop clearances around the reference [m or rad].
+    el_kb : numpy.ndarray
+        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
+    WI : numpy.ndarray
+        (nw, NWI) int64 per-wheel slots.
+    WF : numpy.ndarray
+        (nw, NWF) float per-wheel slots (SI units).
+    layout : numpy.ndarray
+        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
+    dtab : numpy.ndarray
+        Wheel-centre drop tables of the defects [m].
+    tab : numpy.ndarray
+        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
+    AI : numpy.ndarray
+        Auxiliary int64 per-body table of the variant.
+    AF : numpy.ndarray
+        Auxiliary float per-body table of the variant.
+    hold : numpy.ndarray
+        Creep forces held between RK stages [N, N m].
+    J : numpy.ndarray
+        (ndof, ndof) Jacobian of the static residual, written in place [N/m, N/rad, N m/m or N m/rad].
+    wout : numpy.ndarray
+        Work array of the wheel outputs.
+
+    Returns
+    -------
+    int
+        The worst rhs status.
+    """
     n = q.shape[0]
     v = np.zeros(n)
     ap = np.empty(n)

@@ -46,7 +46,18 @@ class Body:
     inertia: dict = field(default_factory=dict)
 
     def generalised_mass(self, dof: str) -> float:
-        """Mass (translations) or moment of inertia (rotations) belonging to DOF ``dof``."""
+        """Mass (translations) or moment of inertia (rotations) belonging to DOF ``dof``.
+
+        Parameters
+        ----------
+        dof : str
+            DOF kind (``"x"``, ``"y"``, ``"z"``, ``"roll"``, ``"pitch"``, ``"yaw"``, ``"spin"``).
+
+        Returns
+        -------
+        float
+            Mass [kg] or moment of inertia [kg m²].
+        """
         if dof in ("x", "y", "z"):
             return self.mass
         if dof not in self.inertia:
@@ -75,7 +86,13 @@ class ForceElement:
 
 
 class DofMap:
-    """Map (body name, DOF kind) -> index in the generalised coordinate vector ``q``."""
+    """Map (body name, DOF kind) -> index in the generalised coordinate vector ``q``.
+
+    Parameters
+    ----------
+    bodies : list of Body
+        The bodies, each with its DOFs.
+    """
 
     def __init__(self, bodies: list[Body]):
         self.bodies = list(bodies)
@@ -95,7 +112,19 @@ class DofMap:
         return len(self.entries)
 
     def index(self, body: str, dof: str) -> int:
-        """Index of DOF ``dof`` of ``body``, or -1 if the body has no such DOF."""
+        """Index of DOF ``dof`` of ``body``, or -1 if the body has no such DOF.
+
+        Parameters
+        ----------
+        body : str
+            Body name.
+        dof : str
+            DOF kind.
+
+        Returns
+        -------
+        int
+        """
         return self._index.get((body, dof), -1)
 
     def labels(self) -> list[str]:
@@ -105,7 +134,22 @@ class DofMap:
         return np.array([self.by_name[b].generalised_mass(d) for b, d in self.entries])
 
     def point_coefficients(self, body: str | None, point, axis: str) -> list[tuple[int, float]]:
-        """Coefficients of ``u_axis`` of the body point ``point`` on the DOFs (see module conventions)."""
+        """Coefficients of ``u_axis`` of the body point ``point`` on the DOFs (see module conventions).
+
+        Parameters
+        ----------
+        body : str or None
+            Body name; None for the fixed ground.
+        point : sequence of float
+            Position of the point (x, y, z) [m].
+        axis : str
+            Direction of the displacement, ``"x"``, ``"y"`` or ``"z"``.
+
+        Returns
+        -------
+        list of tuple
+            (DOF index, coefficient) pairs; coefficients [1] on translations, [m] on rotations.
+        """
         if body is None:
             return []
         b = self.by_name[body]
@@ -139,7 +183,19 @@ class ElementArrays:
 
 
 def pack_elements(dofmap: DofMap, elements: list[ForceElement]) -> ElementArrays:
-    """Turn :class:`ForceElement` objects into the kernel's arrays."""
+    """Turn :class:`ForceElement` objects into the kernel's arrays.
+
+    Parameters
+    ----------
+    dofmap : DofMap
+        The model's coordinates.
+    elements : list of ForceElement
+        The force elements (stiffness N/m, damping N s/m).
+
+    Returns
+    -------
+    ElementArrays
+    """
     n = len(elements)
     idx = -np.ones((n, MAX_COEFS), dtype=np.int64)
     coef = np.zeros((n, MAX_COEFS))
@@ -169,7 +225,20 @@ def pack_elements(dofmap: DofMap, elements: list[ForceElement]) -> ElementArrays
 
 
 def elongations(arr: ElementArrays, q: np.ndarray) -> np.ndarray:
-    """Elongation ``e = coef . q`` of every element in configuration ``q`` (bump stops measure from the static one)."""
+    """Elongation ``e = coef . q`` of every element in configuration ``q`` (bump stops measure from the static one).
+
+    Parameters
+    ----------
+    arr : ElementArrays
+        The packed force elements.
+    q : numpy.ndarray
+        Generalised coordinates [m or rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        Elongations [m or rad].
+    """
     out = np.empty(len(arr.stiffness))
     for k in range(len(out)):
         m = arr.index[k] >= 0
@@ -189,10 +258,36 @@ def _assemble(arr: ElementArrays, coefficient: np.ndarray, ndof: int) -> np.ndar
 
 
 def stiffness_matrix(arr: ElementArrays, ndof: int) -> np.ndarray:
-    """Linear stiffness matrix K of the force elements (bump stops open): ``K = sum_e k_e g_e g_e^T``."""
+    """Linear stiffness matrix K of the force elements (bump stops open): ``K = sum_e k_e g_e g_e^T``.
+
+    Parameters
+    ----------
+    arr : ElementArrays
+        The packed force elements.
+    ndof : int
+        Number of DOFs.
+
+    Returns
+    -------
+    numpy.ndarray
+        K (ndof, ndof) [N/m, N/rad or N m/rad].
+    """
     return _assemble(arr, arr.stiffness, ndof)
 
 
 def damping_matrix(arr: ElementArrays, ndof: int) -> np.ndarray:
-    """Linear damping matrix C of the force elements: ``C = sum_e c_e g_e g_e^T``."""
+    """Linear damping matrix C of the force elements: ``C = sum_e c_e g_e g_e^T``.
+
+    Parameters
+    ----------
+    arr : ElementArrays
+        The packed force elements.
+    ndof : int
+        Number of DOFs.
+
+    Returns
+    -------
+    numpy.ndarray
+        C (ndof, ndof) [N s/m, N s/rad or N m s/rad].
+    """
     return _assemble(arr, arr.damping, ndof)

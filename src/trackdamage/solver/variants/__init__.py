@@ -96,7 +96,17 @@ class ModelVariant:
     init_wheel: Callable[[Any, int, WheelSpec], None]
 
     def kernel(self, pure_python: bool = False) -> ModuleType:
-        """The variant's kernel module: compiled, or its pure-Python twin (:mod:`trackdamage.solver.reference`)."""
+        """The variant's kernel module: compiled, or its pure-Python twin (:mod:`trackdamage.solver.reference`).
+
+        Parameters
+        ----------
+        pure_python : bool, optional
+            Return the pure-Python twin.
+
+        Returns
+        -------
+        types.ModuleType
+        """
         if pure_python:
             from ..reference import pure_python_kernel
 
@@ -114,7 +124,17 @@ class ModelVariant:
 
 
 def register_variant(variant: ModelVariant) -> ModelVariant:
-    """Make ``variant`` available by its name (``Simulation(config, model=name)``); returns it."""
+    """Make ``variant`` available by its name (``Simulation(config, model=name)``); returns it.
+
+    Parameters
+    ----------
+    variant : ModelVariant
+        The variant to register.
+
+    Returns
+    -------
+    ModelVariant
+    """
     if not isinstance(variant, ModelVariant):
         raise InputError(f"register_variant needs a ModelVariant, got {type(variant).__name__}")
     _REGISTERED[variant.name] = variant
@@ -127,7 +147,17 @@ def variant_names() -> tuple[str, ...]:
 
 
 def get_variant(name: str) -> ModelVariant:
-    """The variant called ``name``; InputError naming the valid ones if there is none."""
+    """The variant called ``name``; InputError naming the valid ones if there is none.
+
+    Parameters
+    ----------
+    name : str
+        Variant name (e.g. ``"full"``, ``"vertical"``).
+
+    Returns
+    -------
+    ModelVariant
+    """
     if name in _REGISTERED:
         return _REGISTERED[name]
     if name not in BUILTIN:

@@ -179,7 +179,27 @@ STATUS_RANGE = 3
 @jit
 def curving_forces(t, V, P, IP, irr, AI, AF, acc):
     """The track-following frame's terms on every body (module docstring, "Curves and cant"), added to ``acc``
-    (generalised forces, before the division by the masses)."""
+    (generalised forces, before the division by the masses).
+
+    Parameters
+    ----------
+    t : float
+        Time [s].
+    V : float
+        Vehicle speed [m/s].
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    irr : numpy.ndarray
+        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
+    AI : numpy.ndarray
+        Per-body int table of the curving terms (:data:`BODY_INTS`).
+    AF : numpy.ndarray
+        Per-body float table (:data:`BODY_FLOATS`, SI units).
+    acc : numpy.ndarray
+        (ndof,) generalised forces [N or N m], updated in place.
+    """
     g = P[P_GRAVITY]
     nirr = IP[I_NIRR]
     for b in range(AI.shape[0]):
@@ -208,7 +228,67 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
 
     Creep: if ``use_hold`` is False FASTSIM is called and (Fx, Fyc, Mz, N) of every wheel and zone stored in
     ``hold`` (nw, 2, 4); if True the stored forces are reused, scaled by N/N_stored (so that |F| <= mu N holds and a
-    lost contact carries no creep force). Returns a status (STATUS_RANGE if a wheel left the contact table)."""
+    lost contact carries no creep force). Returns a status (STATUS_RANGE if a wheel left the contact table).
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad].
+    v : numpy.ndarray
+        Generalised velocities (ndof,) [m/s or rad/s].
+    t : float
+        Time [s].
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    minv : numpy.ndarray
+        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
+    fext : numpy.ndarray
+        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
+    el_idx : numpy.ndarray
+        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
+    el_coef : numpy.ndarray
+        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
+        rotation).
+    el_k : numpy.ndarray
+        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
+    el_c : numpy.ndarray
+        (nel,) element dampings [N s/m, or N m s/rad].
+    el_ref : numpy.ndarray
+        (nel,) reference measure of the bump stops [m or rad].
+    el_clr : numpy.ndarray
+        (nel,) bump-stop clearances around the reference [m or rad].
+    el_kb : numpy.ndarray
+        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
+    WI : numpy.ndarray
+        (nw, NWI) int64 per-wheel slots.
+    WF : numpy.ndarray
+        (nw, NWF) float per-wheel slots (SI units).
+    irr : numpy.ndarray
+        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
+    dtab : numpy.ndarray
+        Wheel-centre drop tables of the defects [m].
+    tab : numpy.ndarray
+        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
+    AI : numpy.ndarray
+        Auxiliary int64 per-body table of the variant.
+    AF : numpy.ndarray
+        Auxiliary float per-body table of the variant.
+    hold : numpy.ndarray
+        Creep forces held between RK stages [N, N m].
+    acc : numpy.ndarray
+        (ndof,) generalised accelerations, written in place [m/s² or rad/s²].
+    wout : numpy.ndarray
+        (nw, n_outputs) per-wheel outputs (O_*), written in place (SI units).
+    use_hold : bool
+        Use the creep forces in ``hold`` instead of the creep law.
+
+    Returns
+    -------
+    int
+        Status (:data:`trackdamage.solver.stepper.STATUS_OK`, ...).
+    """
     status = STATUS_OK
     ndof = q.shape[0]
     for i in range(ndof):
@@ -447,7 +527,15 @@ CREEP_UPDATE = {"every_stage": 0, "once_per_step": 1, "shared_midpoint": 2}
 
 
 def set_contact_table(model, table) -> None:
-    """Use a :class:`trackdamage.contact.tables.ContactTable` for every wheel (its data and grid into the slots)."""
+    """Use a :class:`trackdamage.contact.tables.ContactTable` for every wheel (its data and grid into the slots).
+
+    Parameters
+    ----------
+    model : Model
+        A model of the ``full`` variant.
+    table : ContactTable
+        The wheel/rail contact table (units per field, :mod:`trackdamage.contact.tables`).
+    """
     model.tab = np.ascontiguousarray(table.data)
     model.set(TAB_S0=table.s0, TAB_DS=table.ds, TAB_PSI0=table.psi0, TAB_DPSI=table.dpsi, YCROWN=table.y_crown,
               NTAB=table.n, NROLL=table.n_roll)
@@ -459,7 +547,15 @@ TRACK_BODY_KINDS = ("rail", "sleeper")
 
 def set_body_table(model, x_lead: float) -> None:
     """The per-body table of the curving terms (:data:`BODY_INTS`, :data:`BODY_FLOATS`) from the model's bodies:
-    every body with a y DOF; ``x_lead`` (m) the leading wheelset's x in the vehicle frame."""
+    every body with a y DOF; ``x_lead`` (m) the leading wheelset's x in the vehicle frame.
+
+    Parameters
+    ----------
+    model : Model
+        A model of the ``full`` variant.
+    x_lead : float
+        Longitudinal position of the leading wheelset in the vehicle frame [m].
+    """
     dm = model.dofmap
     rows_i, rows_f = [], []
     for b in model.bodies:
@@ -488,7 +584,29 @@ def _configure(model, setup) -> None:
 
 
 def exit_cause(model, q, v, t, history, dt, pure_python=False) -> str:
-    """Why a wheel left the contact table (:func:`trackdamage.solver.variants.full_diagnostics.table_exit_cause`)."""
+    """Why a wheel left the contact table (:func:`trackdamage.solver.variants.full_diagnostics.table_exit_cause`).
+
+    Parameters
+    ----------
+    model : Model
+        A model of the ``full`` variant.
+    q : numpy.ndarray
+        Generalised coordinates [m or rad].
+    v : numpy.ndarray
+        Generalised velocities [m/s or rad/s].
+    t : float
+        Time [s].
+    history : numpy.ndarray or None
+        Per-step wheel forces Q, Y up to the previous step [N].
+    dt : float
+        Time step [s].
+    pure_python : bool, optional
+        Use the pure-Python twin of the kernel.
+
+    Returns
+    -------
+    str
+    """
     from .full_diagnostics import table_exit_cause
 
     return table_exit_cause(model, q, v, t, history, dt, pure_python)

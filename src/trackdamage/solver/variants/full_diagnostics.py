@@ -37,7 +37,26 @@ def dynamic_gauge_change(model, q: np.ndarray, wheel: int):
 
 
 def wheel_outputs(model, q: np.ndarray, v: np.ndarray, t: float, pure_python: bool = False) -> np.ndarray:
-    """The variant's per-wheel outputs (nw, NOUT) in state (q, v) at time t (one right-hand-side evaluation)."""
+    """The variant's per-wheel outputs (nw, NOUT) in state (q, v) at time t (one right-hand-side evaluation).
+
+    Parameters
+    ----------
+    model : Model
+        A model of the ``full`` variant.
+    q : numpy.ndarray
+        Generalised coordinates [m or rad].
+    v : numpy.ndarray
+        Generalised velocities [m/s or rad/s].
+    t : float
+        Time [s].
+    pure_python : bool, optional
+        Use the pure-Python twin of the kernel.
+
+    Returns
+    -------
+    numpy.ndarray
+        (nw, NOUT) outputs (SI units).
+    """
     kern = model.variant.kernel(pure_python)
     wout = np.zeros((len(model.wheels), len(model.variant.outputs)))
     kern.rhs(np.ascontiguousarray(q, dtype=float), np.ascontiguousarray(v, dtype=float), float(t),
@@ -57,7 +76,29 @@ def table_exit_cause(model, q: np.ndarray, v: np.ndarray, t: float, history: np.
     Below its lower end the rail has moved out from under the tread toward the field side (the contact point
     toward the tread's field-side end): (b) wheel drop between the rails (gauge spread) if the partner wheel on the
     same axle is not in flange contact, else (c) unstable running (hunting) or a lateral excursion under flange load.
-    The values are the kernel's own outputs in that state (tables clamped at their edge)."""
+    The values are the kernel's own outputs in that state (tables clamped at their edge).
+
+    Parameters
+    ----------
+    model : Model
+        A model of the ``full`` variant.
+    q : numpy.ndarray
+        Generalised coordinates [m or rad].
+    v : numpy.ndarray
+        Generalised velocities [m/s or rad/s].
+    t : float
+        Time [s].
+    history : numpy.ndarray, optional
+        Per-step wheel forces Q, Y up to the previous step [N].
+    dt : float, optional
+        Time step [s].
+    pure_python : bool, optional
+        Use the pure-Python twin of the kernel.
+
+    Returns
+    -------
+    str
+    """
     var = model.variant
     nw = len(model.wheels)
     wout = wheel_outputs(model, q, v, t, pure_python)
@@ -105,6 +146,8 @@ def set_plain_running(model, speed: float, wheel_radius: float, friction: float,
 
     Parameters
     ----------
+    model : Model
+        A hand-built model of the ``full`` variant.
     speed : float
         Forward speed (m/s).
     wheel_radius : float

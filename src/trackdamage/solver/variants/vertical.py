@@ -78,7 +78,26 @@ CREEP_TABLE_EPS_MAX = 20.0
 
 @jit
 def creep_force(N, xi, P, IP, ctab):
-    """Longitudinal creep force on the wheel (N) for normal load N and creepage xi, FASTSIM (Kalker 1982)."""
+    """Longitudinal creep force on the wheel (N) for normal load N and creepage xi, FASTSIM (Kalker 1982).
+
+    Parameters
+    ----------
+    N : float
+        Normal load [N].
+    xi : float
+        Longitudinal creepage [1].
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    ctab : numpy.ndarray
+        Creep table Fx/(μN) [1] against the normalised creepage.
+
+    Returns
+    -------
+    float
+        Fx [N].
+    """
     if N <= 0.0:
         return 0.0
     scale = (N / P[P_N0]) ** (1.0 / 3.0)
@@ -100,7 +119,67 @@ def creep_force(N, xi, P, IP, ctab):
 def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab,
          AI, AF, acc, wout, hold, use_hold):
     """Accelerations ``acc`` (in place) for state (q, v) at time t; per-wheel outputs (O_*) in ``wout``
-    (signature: :data:`trackdamage.solver.stepper.RHS_SIGNATURE`; ``tab[0, 0, 0]`` is the creep table)."""
+    (signature: :data:`trackdamage.solver.stepper.RHS_SIGNATURE`; ``tab[0, 0, 0]`` is the creep table).
+
+    Parameters
+    ----------
+    q : numpy.ndarray
+        Generalised coordinates (ndof,) [m or rad].
+    v : numpy.ndarray
+        Generalised velocities (ndof,) [m/s or rad/s].
+    t : float
+        Time [s].
+    P : numpy.ndarray
+        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
+    IP : numpy.ndarray
+        Int slots of the variant.
+    minv : numpy.ndarray
+        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
+    fext : numpy.ndarray
+        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
+    el_idx : numpy.ndarray
+        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
+    el_coef : numpy.ndarray
+        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
+        rotation).
+    el_k : numpy.ndarray
+        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
+    el_c : numpy.ndarray
+        (nel,) element dampings [N s/m, or N m s/rad].
+    el_ref : numpy.ndarray
+        (nel,) reference measure of the bump stops [m or rad].
+    el_clr : numpy.ndarray
+        (nel,) bump-stop clearances around the reference [m or rad].
+    el_kb : numpy.ndarray
+        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
+    WI : numpy.ndarray
+        (nw, NWI) int64 per-wheel slots.
+    WF : numpy.ndarray
+        (nw, NWF) float per-wheel slots (SI units).
+    layout : numpy.ndarray
+        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
+    dtab : numpy.ndarray
+        Wheel-centre drop tables of the defects [m].
+    tab : numpy.ndarray
+        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
+    AI : numpy.ndarray
+        Auxiliary int64 per-body table of the variant.
+    AF : numpy.ndarray
+        Auxiliary float per-body table of the variant.
+    hold : numpy.ndarray
+        Creep forces held between RK stages [N, N m].
+    acc : numpy.ndarray
+        (ndof,) generalised accelerations, written in place [m/s² or rad/s²].
+    wout : numpy.ndarray
+        (nw, n_outputs) per-wheel outputs (O_*), written in place (SI units).
+    use_hold : bool
+        Use the creep forces in ``hold`` instead of the creep law.
+
+    Returns
+    -------
+    int
+        Status (:data:`trackdamage.solver.stepper.STATUS_OK`, ...).
+    """
     ndof = q.shape[0]
     for i in range(ndof):
         acc[i] = fext[i]
