@@ -53,7 +53,13 @@ MAX_SPEED_KMH = 1000.0
 
 class InputModel(BaseModel):
     """A pydantic model whose construction raises :class:`~trackdamage.errors.InputError` (a ``ValueError``), not
-    pydantic's ``ValidationError``, with every bad field in one message (``field: problem (got value); ...``)."""
+    pydantic's ``ValidationError``, with every bad field in one message (``field: problem (got value); ...``).
+
+    Parameters
+    ----------
+    **data
+        Field values, in the units of the fields.
+    """
 
     def __init__(self, /, **data: Any) -> None:
         try:
@@ -63,6 +69,15 @@ class InputModel(BaseModel):
 
     @classmethod
     def model_validate(cls, obj: Any, *args: Any, **kwargs: Any):
+        """:meth:`pydantic.BaseModel.model_validate`, with any validation error as one :class:`InputError` line.
+
+        Parameters
+        ----------
+        obj : object
+            The mapping to validate.
+        *args, **kwargs
+            Passed to :meth:`pydantic.BaseModel.model_validate`.
+        """
         try:
             return super().model_validate(obj, *args, **kwargs)
         except ValidationError as exc:
@@ -192,13 +207,33 @@ class RunConfig(InputModel):
     # --- I/O -----------------------------------------------------------------------------------------------------
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> "RunConfig":
-        """Validate a mapping; raise :class:`InputError` naming the first bad key."""
+        """Validate a mapping; raise :class:`InputError` naming the first bad key.
+
+        Parameters
+        ----------
+        data : dict
+            Run configuration keys and values (km/h, mm, as the fields of this class).
+
+        Returns
+        -------
+        RunConfig
+        """
         return validated(cls, data)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "RunConfig":
         """Read a run configuration from a TOML file (keys as the fields of this class, at the top level or in a
-        ``[run]`` table; defects as ``[[defects]]`` or ``[[run.defects]]``)."""
+        ``[run]`` table; defects as ``[[defects]]`` or ``[[run.defects]]``).
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The TOML file.
+
+        Returns
+        -------
+        RunConfig
+        """
         data = read_toml(path)
         run = data.get("run", data)
         if run is not data and "defects" in data:
@@ -254,7 +289,17 @@ class RunConfig(InputModel):
 
     def run_id(self, engine_version: str) -> str:
         """A stable hash of the full input and the engine version (the campaign run store key). A run without
-        ``defects`` hashes exactly as before that field existed (its dump leaves the key out), so stored runs stay valid."""
+        ``defects`` hashes exactly as before that field existed (its dump leaves the key out), so stored runs stay valid.
+
+        Parameters
+        ----------
+        engine_version : str
+            Version string of the engine.
+
+        Returns
+        -------
+        str
+        """
         payload = json.dumps({"config": self.model_dump(), "engine": engine_version}, sort_keys=True)
         return hashlib.sha256(payload.encode()).hexdigest()[:16]
 
@@ -279,7 +324,17 @@ def _defect_key(key: str) -> tuple[int, str]:
 
 def read_toml(path: str | Path) -> dict[str, Any]:
     """Read a TOML file; raise :class:`InputError` for a missing, unreadable, empty, binary (not UTF-8) or malformed
-    file."""
+    file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The TOML file.
+
+    Returns
+    -------
+    dict
+    """
     p = Path(path)
     if not p.is_file():
         raise InputError(f"config file not found: {p}")
@@ -293,7 +348,20 @@ def read_toml(path: str | Path) -> dict[str, Any]:
 
 
 def validated(cls: type[BaseModel], data: Any) -> Any:
-    """``cls(**data)`` for a pydantic model, with any validation error as one :class:`InputError` line."""
+    """``cls(**data)`` for a pydantic model, with any validation error as one :class:`InputError` line.
+
+    Parameters
+    ----------
+    cls : type
+        A pydantic model class.
+    data : object
+        The mapping to validate.
+
+    Returns
+    -------
+    object
+        The model instance.
+    """
     try:
         return cls(**data)
     except ValidationError as exc:
@@ -303,7 +371,17 @@ def validated(cls: type[BaseModel], data: Any) -> Any:
 
 
 def validation_message(exc: ValidationError) -> str:
-    """Every error of a pydantic ``ValidationError`` on one line: ``key.path: message (got value); ...``."""
+    """Every error of a pydantic ``ValidationError`` on one line: ``key.path: message (got value); ...``.
+
+    Parameters
+    ----------
+    exc : pydantic.ValidationError
+        The validation error.
+
+    Returns
+    -------
+    str
+    """
     return "; ".join(_one_error(err) for err in exc.errors())
 
 

@@ -71,6 +71,17 @@ def read_samples_csv(path, columns: Sequence[str]) -> pd.DataFrame:
 
     Raises InputError (one line, naming the problem) for a missing/unreadable/malformed file, missing columns, a
     missing or non-numeric value (naming data row and column; data rows count from 1 after the header).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The CSV file.
+    columns : sequence of str
+        Column names to return.
+
+    Returns
+    -------
+    pandas.DataFrame
     """
     p = Path(path)
     if not p.is_file():
@@ -115,7 +126,13 @@ def read_samples_csv(path, columns: Sequence[str]) -> pd.DataFrame:
 
 
 def check_unique_points(X: pd.DataFrame) -> None:
-    """Raise InputError naming the first two data rows (from 1) that hold the same input point."""
+    """Raise InputError naming the first two data rows (from 1) that hold the same input point.
+
+    Parameters
+    ----------
+    X : pandas.DataFrame
+        Input points, one per row.
+    """
     dup = X.duplicated(keep=False)
     if dup.any():
         rows = np.flatnonzero(dup.to_numpy())
@@ -126,7 +143,21 @@ def check_unique_points(X: pd.DataFrame) -> None:
 
 
 def samples_to_inputs(model, flat_length_mm: float, speed_kmh: float) -> pd.DataFrame:
-    """One-row input frame for a model fitted on inputs named ``flat_length_mm`` and ``speed_kmh``."""
+    """One-row input frame for a model fitted on inputs named ``flat_length_mm`` and ``speed_kmh``.
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate.
+    flat_length_mm : float
+        Flat length [mm].
+    speed_kmh : float
+        Vehicle speed [km/h].
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     names = getattr(model, "feature_names_in_", None)
     if names is None:
         raise InputError(
@@ -144,7 +175,19 @@ def samples_to_inputs(model, flat_length_mm: float, speed_kmh: float) -> pd.Data
 
 
 def outside_box(model, X: pd.DataFrame) -> list[str]:
-    """Describe each input of the single row ``X`` that lies outside the model's training box (empty if inside)."""
+    """Describe each input of the single row ``X`` that lies outside the model's training box (empty if inside).
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate.
+    X : pandas.DataFrame
+        One input row (flat length in mm, speed in km/h).
+
+    Returns
+    -------
+    list of str
+    """
     bounds = np.asarray(getattr(model, "bounds_"), dtype=float)
     names = [str(n) for n in getattr(model, "feature_names_in_", X.columns)]
     out = []
@@ -164,7 +207,17 @@ def outside_box(model, X: pd.DataFrame) -> list[str]:
 def model_report(model) -> dict:
     """The per-model entry of ``summary.json``: theta by input name (DACE's normalised-input convention),
     log-likelihood, leave-one-out errors and condition number of R. Shared by ``trackdamage paper`` and the campaign
-    report so both write the same schema; a LOO that cannot be computed is reported as ``{"error": ...}``."""
+    report so both write the same schema; a LOO that cannot be computed is reported as ``{"error": ...}``.
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate.
+
+    Returns
+    -------
+    dict
+    """
     names = [str(n) for n in getattr(model, "feature_names_in_", [])]
     try:
         loo = {k: float(v) for k, v in dict(model.loo()).items() if np.ndim(v) == 0}
@@ -188,6 +241,19 @@ def maximise_over_box(model, box=DESIGN_BOX, n_flat: int = 81, n_speed: int = 61
 
     Grid spacing 0.5 mm x 1 km/h by default; the best grid point seeds an L-BFGS-B search inside the box (the
     refined point is kept only if it is at least as high). Returns ``{"value", "flat_length_mm", "speed_kmh"}``.
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate.
+    box : dict, optional
+        Design box: input name -> (low, high), flat length in mm and speed in km/h.
+    n_flat, n_speed : int, optional
+        Grid points along flat length and speed.
+
+    Returns
+    -------
+    dict
     """
     from scipy.optimize import minimize
 

@@ -78,7 +78,18 @@ class SimulationResult:
 
     def to_netcdf(self, path) -> str:
         """Write the dataset to NetCDF: NetCDF-4 via the h5netcdf engine; if its h5py backend is not installed,
-        NetCDF-3 via scipy (same variables and attributes). Returns the engine used."""
+        NetCDF-3 via scipy (same variables and attributes). Returns the engine used.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The NetCDF file to write.
+
+        Returns
+        -------
+        str
+            The engine used.
+        """
         return write_netcdf(self.dataset, path)
 
 
@@ -245,7 +256,18 @@ class Simulation:
     def initial_velocity(self, q0: np.ndarray) -> np.ndarray:
         """Initial rates: at rest in the moving frame but for the wheelset spin that rolls the centred tread radius
         r(0) without creep (spin DOF = rotation beyond V/R0, so its rate is V/r(0) - V/R0); r(0) = R0 without a
-        contact table."""
+        contact table.
+
+        Parameters
+        ----------
+        q0 : numpy.ndarray
+            Initial coordinates [m or rad].
+
+        Returns
+        -------
+        numpy.ndarray
+            Initial velocities [m/s or rad/s].
+        """
         v0 = np.zeros_like(q0)
         if self.contact_table is None:
             return v0
@@ -315,7 +337,19 @@ class Simulation:
 
 def run_summary(config: RunConfig, model: str | None = None) -> dict:
     """Run one configuration and return its summary dict (deterministic; importable in worker processes).
-    ``model``: "full" (engine II) or "vertical" (engine I); default ``config.model``."""
+    ``model``: "full" (engine II) or "vertical" (engine I); default ``config.model``.
+
+    Parameters
+    ----------
+    config : RunConfig
+        The run configuration.
+    model : str, optional
+        ``"full"`` or ``"vertical"``; default ``config.model``.
+
+    Returns
+    -------
+    dict
+    """
     return Simulation(config, model=model).run().summary
 
 

@@ -74,7 +74,17 @@ CREEP_LAWS = {"kalker": 2, "fastsim": 1, "none": 0}
 
 
 def body_kind(body: str) -> str:
-    """'bogie2' -> 'bogie', 'rail3L' -> 'rail': the kind of a body from its name."""
+    """'bogie2' -> 'bogie', 'rail3L' -> 'rail': the kind of a body from its name.
+
+    Parameters
+    ----------
+    body : str
+        Body name.
+
+    Returns
+    -------
+    str
+    """
     return re.sub(r"\d+[LR]?$", "", body)
 
 
@@ -101,7 +111,17 @@ class LinearModel:
 
     def clamped(self, held) -> "LinearModel":
         """The sub-model with ``held`` fixed at the equilibrium (their rows and columns removed): body names (all
-        their DOFs) or DOF labels such as ``"wheelset1.roll"``."""
+        their DOFs) or DOF labels such as ``"wheelset1.roll"``.
+
+        Parameters
+        ----------
+        held : iterable of str
+            Body names or DOF labels (e.g. ``"wheelset1.roll"``) to hold fixed.
+
+        Returns
+        -------
+        LinearModel
+        """
         held = set(held)
         unknown = held - set(self.bodies) - set(self.labels)
         if unknown:
@@ -188,7 +208,24 @@ def _jacobian(fun, x0: np.ndarray, h: float) -> np.ndarray:
 
 
 def spin_coefficient(model, q0: np.ndarray, table, nu: float) -> float:
-    """Kalker's C33 of the first wheel's tread contact at ``q0`` (its ellipse a/b from the table)."""
+    """Kalker's C33 of the first wheel's tread contact at ``q0`` (its ellipse a/b from the table).
+
+    Parameters
+    ----------
+    model : Model
+        An engine II model.
+    q0 : numpy.ndarray
+        Static equilibrium coordinates [m or rad].
+    table : ContactTable
+        The contact table (ellipse semi-axes per unit load, m/N^(1/3)).
+    nu : float
+        Poisson's ratio [1].
+
+    Returns
+    -------
+    float
+        C33 [1].
+    """
     from ..contact import tables as T
     from ..contact.kalker import kalker_c33
 
@@ -208,7 +245,28 @@ def running_equilibrium(model, q0: np.ndarray, v0: np.ndarray, creep: int = 2, t
                         max_iter: int = 30) -> tuple[np.ndarray, np.ndarray]:
     """Steady state (q, q') at the model's speed with creep law ``creep``: all accelerations zero, velocities zero
     but the wheelset spin rates (unknowns in place of the force-free spin angles). Damped Newton from (q0, v0) with
-    a central-difference Jacobian, least squares for the force-free whole-vehicle longitudinal position."""
+    a central-difference Jacobian, least squares for the force-free whole-vehicle longitudinal position.
+
+    Parameters
+    ----------
+    model : Model
+        An engine II model (speed in its slots, m/s).
+    q0 : numpy.ndarray
+        Static equilibrium coordinates [m or rad].
+    v0 : numpy.ndarray
+        Initial velocities [m/s or rad/s].
+    creep : int, optional
+        Creep law of the kernel (its ``CREEP`` slot value).
+    tol : float, optional
+        Convergence tolerance on the Newton step [m or rad, m/s or rad/s].
+    max_iter : int, optional
+        Newton iterations at most.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        q [m or rad] and q' [m/s or rad/s].
+    """
     spin = np.array(sorted({model.wheel_int(w, "SPIN") for w in range(len(model.wheels))}), dtype=int)
 
     def split(z):
@@ -250,7 +308,29 @@ def linearise(model, q0: np.ndarray, speed: float, spin_rate: float = 0.0, c33: 
     ``model`` at ``speed`` (m/s), about its running equilibrium found from the static one ``q0`` with wheelset spin
     rates ``spin_rate`` (rad/s beyond V/R0); ``c33`` Kalker's spin coefficient (:func:`spin_coefficient`).
     ``creep=False``: without creep forces, about ``q0`` (the contact's normal part and the suspension only);
-    ``creep_law="fastsim"`` differentiates the kernel's FASTSIM instead (a cross-check, module docstring)."""
+    ``creep_law="fastsim"`` differentiates the kernel's FASTSIM instead (a cross-check, module docstring).
+
+    Parameters
+    ----------
+    model : Model
+        An engine II model.
+    q0 : numpy.ndarray
+        Static equilibrium coordinates [m or rad].
+    speed : float
+        Vehicle speed [m/s].
+    spin_rate : float, optional
+        Wheelset spin rate beyond V/R0 [rad/s].
+    c33 : float, optional
+        Kalker's spin coefficient C33 [1].
+    creep : bool, optional
+        Include the linearised creep forces.
+    creep_law : str, optional
+        ``"kalker"`` or ``"fastsim"``.
+
+    Returns
+    -------
+    LinearModel
+    """
     if creep_law not in ("kalker", "fastsim"):
         raise InputError(f"creep_law must be 'kalker' or 'fastsim', got {creep_law!r}")
     if not (math.isfinite(speed) and speed > 0.0):
@@ -280,7 +360,19 @@ def linearise(model, q0: np.ndarray, speed: float, spin_rate: float = 0.0, c33: 
 
 
 def eigenmodes(lin: LinearModel, max_hz: float = math.inf) -> ModalResult:
-    """Modes of ``lin`` below ``max_hz`` (module docstring), sorted by frequency."""
+    """Modes of ``lin`` below ``max_hz`` (module docstring), sorted by frequency.
+
+    Parameters
+    ----------
+    lin : LinearModel
+        The linear model.
+    max_hz : float, optional
+        Upper frequency limit [Hz].
+
+    Returns
+    -------
+    ModalResult
+    """
     import scipy.linalg
 
     A, pos = lin.state_matrix()
@@ -317,7 +409,13 @@ class ModalModel:
     """The full model of a run configuration on straight perfect track, built once, linearised at any speed.
 
     ``config``: a :class:`~trackdamage.config.RunConfig` (its vehicle and track parameter sets are used; irregularity,
-    flat and speed are ignored: perfect track, no flat)."""
+    flat and speed are ignored: perfect track, no flat).
+
+    Parameters
+    ----------
+    config : RunConfig, optional
+        Chooses the vehicle and track parameter sets (default: the paper's).
+    """
 
     def __init__(self, config=None):
         from ..config import RunConfig
@@ -338,16 +436,55 @@ class ModalModel:
         self.c33 = spin_coefficient(self.model, self.q0, self.table, float(sim.track["contact"]["poisson_ratio"]))
 
     def linear_model(self, speed_kmh: float, creep: bool = True, creep_law: str = "kalker") -> LinearModel:
+        """The linear model at ``speed_kmh`` (:func:`linearise` about the running equilibrium).
+
+        Parameters
+        ----------
+        speed_kmh : float
+            Vehicle speed [km/h].
+        creep : bool, optional
+            Include the linearised creep forces.
+        creep_law : str, optional
+            ``"kalker"`` (linear theory) or ``"fastsim"``.
+
+        Returns
+        -------
+        LinearModel
+        """
         V = _speed(speed_kmh)
         return linearise(self.model, self.q0, V, V / self.r0 - V / self.R0, self.c33, creep, creep_law)
 
     def modes(self, speed_kmh: float, max_hz: float = 30.0) -> ModalResult:
+        """Modes below ``max_hz`` at ``speed_kmh`` (:func:`eigenmodes` of :meth:`linear_model`).
+
+        Parameters
+        ----------
+        speed_kmh : float
+            Vehicle speed [km/h].
+        max_hz : float, optional
+            Upper frequency limit [Hz].
+
+        Returns
+        -------
+        ModalResult
+        """
         res = eigenmodes(self.linear_model(speed_kmh), _max_hz(max_hz))
         res.speed_kmh = float(speed_kmh)
         return res
 
     def max_real(self, speed_kmh: float) -> float:
-        """Largest real part (1/s) of the non-rigid roots at ``speed_kmh``: > 0 is linearly unstable."""
+        """Largest real part (1/s) of the non-rigid roots at ``speed_kmh``: > 0 is linearly unstable.
+
+        Parameters
+        ----------
+        speed_kmh : float
+            Vehicle speed [km/h].
+
+        Returns
+        -------
+        float
+            max Re λ [1/s].
+        """
         return eigenmodes(self.linear_model(speed_kmh), 0.0).max_real
 
 
@@ -367,7 +504,21 @@ def _max_hz(max_hz: float) -> float:
 
 def modal_analysis(speed_kmh: float, config=None, max_hz: float = 30.0) -> ModalResult:
     """Modes below ``max_hz`` of the full model at ``speed_kmh`` on straight perfect track (module docstring);
-    ``config`` a :class:`~trackdamage.config.RunConfig` choosing the vehicle and track parameter sets."""
+    ``config`` a :class:`~trackdamage.config.RunConfig` choosing the vehicle and track parameter sets.
+
+    Parameters
+    ----------
+    speed_kmh : float
+        Vehicle speed [km/h].
+    config : RunConfig, optional
+        Chooses the vehicle and track parameter sets (default: the paper's).
+    max_hz : float, optional
+        Upper frequency limit [Hz].
+
+    Returns
+    -------
+    ModalResult
+    """
     _speed(speed_kmh)
     _max_hz(max_hz)
     return ModalModel(config).modes(speed_kmh, max_hz)
@@ -379,7 +530,26 @@ def linear_critical_speed(lo_kmh: float = 10.0, hi_kmh: float = 800.0, tol_kmh: 
     [(speed, max Re lambda), ...]: speeds lo + k (hi - lo)/n_scan scanned upward to the first unstable one, then
     bisection to ``tol_kmh`` (as :func:`trackdamage.analysis.stability.critical_speed`). InputError, naming the bound,
     if lo is already unstable or nothing up to hi is. ``modal``: a built :class:`ModalModel` (else one is built from
-    ``config``)."""
+    ``config``).
+
+    Parameters
+    ----------
+    lo_kmh, hi_kmh : float, optional
+        Speed interval searched [km/h].
+    tol_kmh : float, optional
+        Bisection tolerance [km/h].
+    n_scan : int, optional
+        Number of scan intervals.
+    config : RunConfig, optional
+        Chooses the vehicle and track parameter sets (default: the paper's).
+    modal : ModalModel, optional
+        A built modal model (then ``config`` is not used).
+
+    Returns
+    -------
+    tuple
+        Critical speed [km/h] and the evaluations [(km/h, 1/s), ...].
+    """
     if not (0.0 < lo_kmh < hi_kmh) or int(n_scan) < 1 or not tol_kmh > 0:
         raise InputError(f"need 0 < lo < hi, tol > 0 and n_scan >= 1, got lo={lo_kmh!r}, hi={hi_kmh!r}, "
                          f"tol={tol_kmh!r}, n_scan={n_scan!r}")

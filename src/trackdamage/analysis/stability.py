@@ -81,6 +81,22 @@ def critical_speed(lo_kmh: float, hi_kmh: float, tol_kmh: float = 5.0, n_scan: i
     lo + k (hi - lo) / n_scan are scanned upward to the first unstable one, then the interval below it is bisected to
     ``tol_kmh``. ``lo`` must be stable and some scanned speed unstable (else InputError naming which); ``kw`` go to
     :func:`lateral_decay` (e.g. ``distance_m``, ``track``); evaluations = [(speed, decay), ...] in order.
+
+    Parameters
+    ----------
+    lo_kmh, hi_kmh : float
+        Speed interval searched [km/h]; ``lo_kmh`` must be stable.
+    tol_kmh : float, optional
+        Bisection tolerance [km/h].
+    n_scan : int, optional
+        Number of scan intervals.
+    **kw
+        Passed to :func:`lateral_decay` (``distance_m`` [m], ``amplitude`` [m], ``track``, ``vehicle``).
+
+    Returns
+    -------
+    tuple
+        Critical speed [km/h] and the evaluations [(km/h, decay ratio), ...].
     """
     if not (0.0 < lo_kmh < hi_kmh) or int(n_scan) < 1:
         raise InputError(f"need 0 < lo < hi and n_scan >= 1, got lo={lo_kmh!r}, hi={hi_kmh!r}, n_scan={n_scan!r}")
