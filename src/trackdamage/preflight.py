@@ -76,14 +76,34 @@ def _env_number(name: str) -> float | None:
 
 
 def max_steps(override: float | None = None) -> float:
-    """The step limit of one run: ``override``, else ``$TRACKDAMAGE_MAX_STEPS``, else :data:`DEFAULT_MAX_STEPS`."""
+    """The step limit of one run: ``override``, else ``$TRACKDAMAGE_MAX_STEPS``, else :data:`DEFAULT_MAX_STEPS`.
+
+    Parameters
+    ----------
+    override : float, optional
+        Step limit [steps].
+
+    Returns
+    -------
+    float
+    """
     if override is not None:
         return positive("--max-steps", override)
     return _env_number(ENV_MAX_STEPS) or DEFAULT_MAX_STEPS
 
 
 def max_runs(override: float | None = None) -> float:
-    """The run limit of one campaign: ``override``, else ``$TRACKDAMAGE_MAX_RUNS``, else :data:`DEFAULT_MAX_RUNS`."""
+    """The run limit of one campaign: ``override``, else ``$TRACKDAMAGE_MAX_RUNS``, else :data:`DEFAULT_MAX_RUNS`.
+
+    Parameters
+    ----------
+    override : float, optional
+        Run limit [runs].
+
+    Returns
+    -------
+    float
+    """
     if override is not None:
         return positive("--max-runs", override)
     return _env_number(ENV_MAX_RUNS) or DEFAULT_MAX_RUNS
@@ -102,7 +122,18 @@ def physical_memory_bytes() -> float | None:
 
 def max_memory_bytes(override_gb: float | None = None) -> float:
     """The memory limit of one run's histories (bytes): ``override_gb``, else ``$TRACKDAMAGE_MAX_MEMORY_GB``, else
-    :data:`MEMORY_FRACTION` of the physical memory (16 GB assumed if the OS does not tell)."""
+    :data:`MEMORY_FRACTION` of the physical memory (16 GB assumed if the OS does not tell).
+
+    Parameters
+    ----------
+    override_gb : float, optional
+        Memory limit [GB].
+
+    Returns
+    -------
+    float
+        Limit [bytes].
+    """
     if override_gb is not None:
         return positive("--max-memory-gb", override_gb) * 1e9
     env = _env_number(ENV_MAX_MEMORY_GB)
@@ -113,13 +144,40 @@ def max_memory_bytes(override_gb: float | None = None) -> float:
 
 
 def n_steps(distance_m: float, speed_kmh: float, dt_ms: float) -> float:
-    """Fixed steps of one run, distance / (V dt), as a float (no overflow for absurd inputs)."""
+    """Fixed steps of one run, distance / (V dt), as a float (no overflow for absurd inputs).
+
+    Parameters
+    ----------
+    distance_m : float
+        Distance run [m].
+    speed_kmh : float
+        Vehicle speed [km/h].
+    dt_ms : float
+        Time step [ms].
+
+    Returns
+    -------
+    float
+        Number of steps.
+    """
     return distance_m / (speed_kmh / 3.6) / (dt_ms * 1e-3)
 
 
 def model_size(config, model: str | None = None) -> tuple[int, int]:
     """(number of DOFs, number of wheels) of the run's model (``model``, default ``config.model``), from its bodies
-    alone (no contact table, no track)."""
+    alone (no contact table, no track).
+
+    Parameters
+    ----------
+    config : RunConfig
+        The run configuration.
+    model : str, optional
+        ``"full"`` or ``"vertical"``; default ``config.model``.
+
+    Returns
+    -------
+    tuple of int
+    """
     from .params import load_track, load_vehicle
     from .track import build_moving_track
     from .vehicle import assemble_vehicle
@@ -135,7 +193,26 @@ def model_size(config, model: str | None = None) -> tuple[int, int]:
 
 def history_bytes(steps: float, output_every: int, ndof: int, n_wheels: int, model: str = "full") -> float:
     """Bytes of the histories one run stores (module docstring): float64 full-rate records and time vector per
-    step, decimated state, time and per-wheel outputs every ``output_every`` steps."""
+    step, decimated state, time and per-wheel outputs every ``output_every`` steps.
+
+    Parameters
+    ----------
+    steps : float
+        Number of time steps.
+    output_every : int
+        Decimation of the stored state [steps].
+    ndof : int
+        Number of DOFs.
+    n_wheels : int
+        Number of wheels.
+    model : str, optional
+        ``"full"`` or ``"vertical"``.
+
+    Returns
+    -------
+    float
+        Size [bytes].
+    """
     from .solver.variants import get_variant
 
     variant = get_variant(model)
@@ -155,7 +232,22 @@ class RunEstimate:
 
 
 def wall_seconds(sim_s: float, model: str, dt_ms: float) -> float:
-    """Expected wall time (s, one core) of ``sim_s`` simulated seconds at :data:`REAL_TIME_FACTOR` scaled by dt."""
+    """Expected wall time (s, one core) of ``sim_s`` simulated seconds at :data:`REAL_TIME_FACTOR` scaled by dt.
+
+    Parameters
+    ----------
+    sim_s : float
+        Simulated time [s].
+    model : str
+        ``"full"`` or ``"vertical"``.
+    dt_ms : float
+        Time step [ms].
+
+    Returns
+    -------
+    float
+        Wall time [s].
+    """
     rtf = REAL_TIME_FACTOR.get(model, min(REAL_TIME_FACTOR.values()))  # a new variant: the slowest known
     return sim_s / rtf * (REAL_TIME_FACTOR_DT_MS / dt_ms)
 
@@ -166,7 +258,26 @@ def _fmt_dist(d: float) -> str:
 
 def check_steps(distance_m: float, speed_kmh: float, dt_ms: float, limit: float | None = None,
                 option: str = "--max-steps") -> float:
-    """The steps of a run; InputError naming distance, speed, dt, the steps and the limit if they exceed it."""
+    """The steps of a run; InputError naming distance, speed, dt, the steps and the limit if they exceed it.
+
+    Parameters
+    ----------
+    distance_m : float
+        Distance run [m].
+    speed_kmh : float
+        Vehicle speed [km/h].
+    dt_ms : float
+        Time step [ms].
+    limit : float, optional
+        Step limit; default :func:`max_steps`.
+    option : str, optional
+        Command-line option named in the message.
+
+    Returns
+    -------
+    float
+        Number of steps.
+    """
     limit = max_steps(limit)
     steps = n_steps(distance_m, speed_kmh, dt_ms)
     if not steps <= limit:
@@ -180,7 +291,23 @@ def check_run(config, max_steps_: float | None = None, max_memory_gb: float | No
               model: str | None = None) -> RunEstimate:
     """Estimate one run of ``model`` (default ``config.model``) and refuse it (InputError, one line) if its steps or
     its histories' memory exceed the limits. The step check is arithmetic only; the memory check builds the bodies
-    (milliseconds)."""
+    (milliseconds).
+
+    Parameters
+    ----------
+    config : RunConfig
+        The run configuration.
+    max_steps_ : float, optional
+        Step limit.
+    max_memory_gb : float, optional
+        Memory limit [GB].
+    model : str, optional
+        ``"full"`` or ``"vertical"``; default ``config.model``.
+
+    Returns
+    -------
+    RunEstimate
+    """
     model = model or config.model
     steps = check_steps(config.distance_m, config.speed_kmh, config.dt_ms, max_steps_)
     check_geometry(config)
@@ -201,7 +328,13 @@ def check_geometry(config) -> None:
     """The physical ranges of the run's wheel and track (:mod:`trackdamage.contact.nominal`): wheel radius, static
     wheel load, and a gauge that keeps the centred wheelset's running contact on the tread; InputError otherwise.
     (Engine II places its wheels at the nominal 1360 mm flange back spacing, :data:`trackdamage.constants.
-    FLANGE_BACK_SPACING`.)"""
+    FLANGE_BACK_SPACING`.)
+
+    Parameters
+    ----------
+    config : RunConfig
+        The run configuration.
+    """
     from .constants import FLANGE_BACK_SPACING, GRAVITY
     from .contact.geometry import track_pair
     from .contact.nominal import check_running_contact, check_wheel_load, check_wheel_radius
@@ -228,7 +361,21 @@ def check_geometry(config) -> None:
 def check_output_path(path: str | Path, formats: Iterable[str], option: str) -> Path:
     """Refuse, before any work, an output path with an unknown extension, an existing directory in its place or a
     nearest existing ancestor that is not a writable directory. Missing parent directories are allowed (they are
-    created when the file is written)."""
+    created when the file is written).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The output file.
+    formats : iterable of str
+        Allowed suffixes (e.g. ``".nc"``).
+    option : str
+        Command-line option named in the message.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     p = Path(path)
     formats = tuple(formats)
     if p.suffix.lower() not in formats:
@@ -251,7 +398,17 @@ def check_output_path(path: str | Path, formats: Iterable[str], option: str) -> 
 def campaign_run_count(cfg) -> int:
     """Runs of a campaign, counted without building the design: design points (grid: product of the level counts;
     uniform/lhs: n; list: its length; adaptive: the budget) times the replicates, plus the baseline's replicates
-    (counted as if it were not a design point: an upper bound by at most ``replicates``)."""
+    (counted as if it were not a design point: an upper bound by at most ``replicates``).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The campaign configuration.
+
+    Returns
+    -------
+    int
+    """
     kind = cfg.design.kind
     if kind == "grid":
         points = math.prod(cfg.vary[a].n_levels() for a in cfg.axes)
@@ -265,7 +422,21 @@ def campaign_run_count(cfg) -> int:
 
 
 def check_run_count(n: int, limit: float | None = None, what: str = "the campaign's design") -> int:
-    """Refuse ``n`` runs above the limit (InputError naming both and the option)."""
+    """Refuse ``n`` runs above the limit (InputError naming both and the option).
+
+    Parameters
+    ----------
+    n : int
+        Number of runs.
+    limit : float, optional
+        Run limit; default :func:`max_runs`.
+    what : str, optional
+        What the runs are, for the message.
+
+    Returns
+    -------
+    int
+    """
     limit = max_runs(limit)
     if n > limit:
         raise InputError(f"{what} makes {n:.3g} runs; the limit is {limit:.3g} runs (set --max-runs to raise it, "

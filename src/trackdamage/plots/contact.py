@@ -21,7 +21,17 @@ from ..profiles.builtin import _wheel_entry, rail_head_limits, wheel_height
 
 def wheel_on_rail_outline(pair: TrackPair, shift: float = 0.0, n: int = 1200):
     """(Y, Z) of the wheel profile lowered onto the rail at lateral shift ``shift`` [m], and its contact point
-    (Y, Z) — rigid contact: the smallest vertical gap closed."""
+    (Y, Z) — rigid contact: the smallest vertical gap closed.
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair.
+    shift : float, optional
+        Lateral wheel shift toward the field side [m].
+    n : int, optional
+        Number of outline points.
+    """
     _, (_, ymin, ymax) = _wheel_entry(pair.wheel)
     yw = np.linspace(ymin, ymax, n)
     zw, _, _ = wheel_height(pair.wheel, yw)
@@ -34,7 +44,25 @@ def wheel_on_rail_outline(pair: TrackPair, shift: float = 0.0, n: int = 1200):
 
 def plot_contact(pair: TrackPair, path: str | Path | None = None, shift: float = 0.004, y_max: float = 0.010,
                  amplitude: float = 0.003):
-    """Draw panels (a) and (b) of the module docstring; save to ``path`` (PNG) if given. Returns the Figure."""
+    """Draw panels (a) and (b) of the module docstring; save to ``path`` (PNG) if given. Returns the Figure.
+
+    Parameters
+    ----------
+    pair : TrackPair
+        Wheel/rail pair.
+    path : str or pathlib.Path, optional
+        PNG file to write.
+    shift : float, optional
+        Lateral shift of the shifted outlines [m].
+    y_max : float, optional
+        Largest wheelset displacement of the Δr(y) panel [m].
+    amplitude : float, optional
+        Amplitude of the equivalent conicity [m].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)

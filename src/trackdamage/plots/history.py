@@ -11,6 +11,17 @@ def plot_time_histories(dataset, wheel: str, path: str | Path | None = None, hea
     wheelset) against the distance travelled, as the paper's Fig. 9; save to ``path`` (PNG) if given.
 
     Returns the matplotlib Figure.
+
+    Parameters
+    ----------
+    dataset : xarray.Dataset
+        The run's dataset (SI units).
+    wheel : str
+        Wheel to draw.
+    path : str or pathlib.Path, optional
+        Image file to write.
+    healthy : str, optional
+        Reference wheel drawn in grey.
     """
     import matplotlib
 

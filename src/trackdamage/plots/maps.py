@@ -36,7 +36,17 @@ _INDEX_LABELS = {
 
 
 def index_label(name: str) -> str:
-    """Colour-bar label for an index name (falls back to the name itself)."""
+    """Colour-bar label for an index name (falls back to the name itself).
+
+    Parameters
+    ----------
+    name : str
+        Index name.
+
+    Returns
+    -------
+    str
+    """
     return _INDEX_LABELS.get(name, name)
 
 
@@ -54,7 +64,24 @@ def _model_frame(model, flat, speed) -> pd.DataFrame | np.ndarray:
 
 
 def prediction_grid(model, flat_range=(0.0, 40.0), speed_range=(30.0, 90.0), n: int = 81):
-    """Predict on an ``n x n`` grid; returns ``(L, V, mean, rmse)``, each of shape (n, n) (rows = speed)."""
+    """Predict on an ``n x n`` grid; returns ``(L, V, mean, rmse)``, each of shape (n, n) (rows = speed).
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate on flat length [mm] and speed [km/h].
+    flat_range : tuple of float, optional
+        Flat lengths [mm].
+    speed_range : tuple of float, optional
+        Speeds [km/h].
+    n : int, optional
+        Grid points per axis, >= 2.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        L [mm], V [km/h], mean and RMSE (unit of the index).
+    """
     if int(n) < 2:
         raise InputError(f"grid size n must be >= 2, got {n!r}")
     flats = np.linspace(float(flat_range[0]), float(flat_range[1]), int(n))
@@ -113,6 +140,31 @@ def index_map_figure(
 
     Filled contours with labelled iso-lines, a colour bar, and the training samples as dots. The box defaults to the
     samples' range (the paper's 0-40 mm x 30-90 km/h for Table B1).
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate on flat length [mm] and speed [km/h].
+    samples : pandas.DataFrame or None
+        Training samples drawn as dots (flat length in mm, speed in km/h).
+    index_name : str
+        Name of the predicted index.
+    flat_range, speed_range : tuple of float, optional
+        Box of the map: flat length [mm] and speed [km/h]; default the model's training box.
+    n : int, optional
+        Grid points per axis.
+    levels : int, optional
+        Number of contour levels.
+    title : str, optional
+        Figure title.
+    sample_label : str, optional
+        Legend label of the samples.
+    figsize : tuple of float, optional
+        Figure size [inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     sx, sy = _samples_xy(samples)
     fr, sr = _box(sx, sy, flat_range, speed_range)
@@ -145,6 +197,31 @@ def rmse_map_figure(
     The RMSE vanishes at the training samples of an interpolating Kriging model and grows towards edges and corners.
     For a noisy model (``noise_variance_`` > 0, e.g. fitted to replicate means) it is the RMSE of the mean surface: no
     longer zero at the samples, and the title says so.
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate on flat length [mm] and speed [km/h].
+    samples : pandas.DataFrame or None
+        Training samples drawn as dots (flat length in mm, speed in km/h).
+    index_name : str
+        Name of the predicted index.
+    flat_range, speed_range : tuple of float, optional
+        Box of the map: flat length [mm] and speed [km/h]; default the model's training box.
+    n : int, optional
+        Grid points per axis.
+    levels : int, optional
+        Number of contour levels.
+    title : str, optional
+        Figure title.
+    sample_label : str, optional
+        Legend label of the samples.
+    figsize : tuple of float, optional
+        Figure size [inch].
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     sx, sy = _samples_xy(samples)
     fr, sr = _box(sx, sy, flat_range, speed_range)
@@ -163,7 +240,21 @@ def rmse_map_figure(
 
 
 def save_figure(fig: Figure, path, dpi: int = 150) -> Path:
-    """Write ``fig`` to ``path`` (format from the suffix: .png, .pdf, .svg); returns the path."""
+    """Write ``fig`` to ``path`` (format from the suffix: .png, .pdf, .svg); returns the path.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or pathlib.Path
+        The image file.
+    dpi : int, optional
+        Resolution [dots per inch].
+
+    Returns
+    -------
+    pathlib.Path
+    """
     p = Path(path)
     try:
         p.parent.mkdir(parents=True, exist_ok=True)

@@ -13,7 +13,17 @@ from ..errors import InputError
 
 
 def check_figure_path(path) -> Path:
-    """InputError unless ``path`` ends in an image format matplotlib writes and its folder is not a file."""
+    """InputError unless ``path`` ends in an image format matplotlib writes and its folder is not a file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The image file.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -35,7 +45,21 @@ def check_figure_path(path) -> Path:
 
 def plot_root_locus(results, path=None, title: str | None = None):
     """Damping ratio against speed of the vehicle-body modes of ``results`` (a list of
-    :class:`trackdamage.analysis.modal.ModalResult`); saved to ``path`` if given. Returns the Figure."""
+    :class:`trackdamage.analysis.modal.ModalResult`); saved to ``path`` if given. Returns the Figure.
+
+    Parameters
+    ----------
+    results : list of ModalResult
+        Modal results at several speeds.
+    path : str or pathlib.Path, optional
+        Image file to write.
+    title : str, optional
+        Figure title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
