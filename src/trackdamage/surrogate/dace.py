@@ -76,19 +76,52 @@ PAPER_THETA_FINDING = dict(
 
 
 def regpoly0(S: np.ndarray) -> np.ndarray:
-    """Zero-order (constant) regression matrix, DACE ``regpoly0``: F = ones(m, 1)."""
+    """Zero-order (constant) regression matrix, DACE ``regpoly0``: F = ones(m, 1).
+
+    Parameters
+    ----------
+    S : numpy.ndarray
+        (m, n) sites, normalised inputs [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        F (m, 1).
+    """
     S = np.atleast_2d(S)
     return np.ones((S.shape[0], 1))
 
 
 def regpoly1(S: np.ndarray) -> np.ndarray:
-    """First-order regression matrix, DACE ``regpoly1``: F = [1, x_1, ..., x_n]."""
+    """First-order regression matrix, DACE ``regpoly1``: F = [1, x_1, ..., x_n].
+
+    Parameters
+    ----------
+    S : numpy.ndarray
+        (m, n) sites, normalised inputs [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        F (m, n + 1).
+    """
     S = np.atleast_2d(S)
     return np.hstack([np.ones((S.shape[0], 1)), S])
 
 
 def regpoly2(S: np.ndarray) -> np.ndarray:
-    """Second-order regression matrix, DACE ``regpoly2``: [1, x, x_1·x_{1..n}, x_2·x_{2..n}, ..., x_n²]."""
+    """Second-order regression matrix, DACE ``regpoly2``: [1, x, x_1·x_{1..n}, x_2·x_{2..n}, ..., x_n²].
+
+    Parameters
+    ----------
+    S : numpy.ndarray
+        (m, n) sites, normalised inputs [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        F (m, (n + 1)(n + 2)/2).
+    """
     S = np.atleast_2d(S)
     m, n = S.shape
     cols = [np.ones((m, 1)), S]
@@ -105,7 +138,19 @@ REGRESSIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
 
 
 def n_regression_terms(name: str, n_features: int) -> int:
-    """Number of columns of the regression matrix of model ``name`` for ``n_features`` inputs."""
+    """Number of columns of the regression matrix of model ``name`` for ``n_features`` inputs.
+
+    Parameters
+    ----------
+    name : str
+        ``"constant"``, ``"linear"`` or ``"quadratic"``.
+    n_features : int
+        Number of inputs.
+
+    Returns
+    -------
+    int
+    """
     if name == "constant":
         return 1
     if name == "linear":
@@ -121,13 +166,39 @@ def n_regression_terms(name: str, n_features: int) -> int:
 
 
 def corrgauss(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Gaussian correlation, DACE ``corrgauss`` and the paper's Eq. (7): r = exp(−Σ_j θ_j d_j²)."""
+    """Gaussian correlation, DACE ``corrgauss`` and the paper's Eq. (7): r = exp(−Σ_j θ_j d_j²).
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        (n,) correlation parameters θ_j, for normalised inputs [1].
+    d : numpy.ndarray
+        (k, n) differences between normalised sites [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        (k,) correlations [1].
+    """
     theta = _theta_row(theta, d.shape[1])
     return np.exp(-np.sum(theta * d**2, axis=1))
 
 
 def correxp(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Exponential correlation, DACE ``correxp``: r = exp(−Σ_j θ_j |d_j|) (a product of 1-D exponentials)."""
+    """Exponential correlation, DACE ``correxp``: r = exp(−Σ_j θ_j |d_j|) (a product of 1-D exponentials).
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        (n,) correlation parameters θ_j, for normalised inputs [1].
+    d : numpy.ndarray
+        (k, n) differences between normalised sites [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        (k,) correlations [1].
+    """
     theta = _theta_row(theta, d.shape[1])
     return np.exp(-np.sum(theta * np.abs(d), axis=1))
 
@@ -137,6 +208,18 @@ def corrmatern32(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
 
     Source: Rasmussen & Williams, *Gaussian Processes for Machine Learning*, 2006, Eq. (4.17). Not part of DACE.
     With this convention θ_j = 1/ℓ_j² for the length scale ℓ_j of scikit-learn's ``Matern(nu=1.5)``.
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        (n,) correlation parameters θ_j, for normalised inputs [1].
+    d : numpy.ndarray
+        (k, n) differences between normalised sites [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        (k,) correlations [1].
     """
     theta = _theta_row(theta, d.shape[1])
     h = np.sqrt(3.0 * np.sum(theta * d**2, axis=1))
@@ -148,6 +231,18 @@ def corrmatern52(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
 
     Source: Rasmussen & Williams, *Gaussian Processes for Machine Learning*, 2006, Eq. (4.17). Not part of DACE.
     θ_j = 1/ℓ_j² for scikit-learn's ``Matern(nu=2.5)``.
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        (n,) correlation parameters θ_j, for normalised inputs [1].
+    d : numpy.ndarray
+        (k, n) differences between normalised sites [1].
+
+    Returns
+    -------
+    numpy.ndarray
+        (k,) correlations [1].
     """
     theta = _theta_row(theta, d.shape[1])
     h2 = 5.0 * np.sum(theta * d**2, axis=1)
@@ -231,7 +326,20 @@ class _Par:
 
 
 def normalise(S: np.ndarray, Y: np.ndarray):
-    """DACE ``dacefit`` normalisation: (S − mean)/std and (Y − mean)/std per column, std with ddof=1, 0 → 1."""
+    """DACE ``dacefit`` normalisation: (S − mean)/std and (Y − mean)/std per column, std with ddof=1, 0 → 1.
+
+    Parameters
+    ----------
+    S : numpy.ndarray
+        (m, n) design sites, in the inputs' units.
+    Y : numpy.ndarray
+        (m, q) responses, in the responses' units.
+
+    Returns
+    -------
+    tuple
+        Normalised S and Y [1] and the means and standard deviations (original units).
+    """
     mS, sS = S.mean(axis=0), S.std(axis=0, ddof=1)
     mY, sY = Y.mean(axis=0), Y.std(axis=0, ddof=1)
     sS = np.where(sS == 0.0, 1.0, sS)
@@ -240,14 +348,38 @@ def normalise(S: np.ndarray, Y: np.ndarray):
 
 
 def pair_differences(S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Differences S_k − S_l for all pairs k < l in DACE order (k outer, l inner), and the (k, l) index pairs."""
+    """Differences S_k − S_l for all pairs k < l in DACE order (k outer, l inner), and the (k, l) index pairs.
+
+    Parameters
+    ----------
+    S : numpy.ndarray
+        (m, n) sites, normalised inputs [1].
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Differences [1] and index pairs.
+    """
     m = S.shape[0]
     ii, jj = np.triu_indices(m, k=1)
     return S[ii] - S[jj], np.column_stack([ii, jj])
 
 
 def objfunc(theta: np.ndarray, par: _Par) -> tuple[float, DaceFit | None]:
-    """DACE objective ψ(θ) = Σσ² · |R|^(1/m) and the fit quantities; (+inf, None) where R or F̃ is unusable."""
+    """DACE objective ψ(θ) = Σσ² · |R|^(1/m) and the fit quantities; (+inf, None) where R or F̃ is unusable.
+
+    Parameters
+    ----------
+    theta : numpy.ndarray
+        Correlation parameters θ [1].
+    par : _Par
+        The fit's fixed data (normalised sites and responses, regression matrix).
+
+    Returns
+    -------
+    tuple
+        ψ(θ) [1] and the fit, or (inf, None).
+    """
     m = par.F.shape[0]
     r = par.corr(np.asarray(theta, dtype=float), par.D)
     R = np.diag(np.broadcast_to(1.0 + np.asarray(par.mu, dtype=float), (m,))).copy()
@@ -311,6 +443,25 @@ def dacefit(
     value when ``lob``/``upb`` are None), bounds ``lob`` <= θ <= ``upb`` for the ``boxmin`` search.
     Raises :class:`InputError` for duplicate design sites, an underdetermined regression, bad θ/bounds, or when the
     whole parameter region is bad (DACE: "Bad parameter region. Try increasing upb").
+
+    Parameters
+    ----------
+    S : array_like
+        (m, n) design sites, in the inputs' units.
+    Y : array_like
+        (m,) or (m, q) responses, in the responses' units.
+    regr : str or callable, optional
+        Regression model.
+    corr : str or callable, optional
+        Correlation model.
+    theta0 : float or array_like, optional
+        Start (or fixed value) of θ, for normalised inputs [1].
+    lob, upb : float or array_like, optional
+        Bounds of θ [1].
+
+    Returns
+    -------
+    DaceModel
     """
     regr_f = _get(REGRESSIONS, regr, "regression")
     corr_f = _get(CORRELATIONS, corr, "correlation")
@@ -381,7 +532,22 @@ class _It:
 
 
 def boxmin(t0, lo, up, par: _Par):
-    """Minimise ψ(θ) over lo <= θ <= up by DACE's ``boxmin``; returns (θ, ψ, fit, perf (p+2, nv))."""
+    """Minimise ψ(θ) over lo <= θ <= up by DACE's ``boxmin``; returns (θ, ψ, fit, perf (p+2, nv)).
+
+    Parameters
+    ----------
+    t0 : numpy.ndarray
+        Start θ [1].
+    lo, up : numpy.ndarray
+        Bounds of θ [1].
+    par : _Par
+        The fit's fixed data.
+
+    Returns
+    -------
+    tuple
+        θ, ψ, fit and the search history.
+    """
     t, f, fit, it = _start(np.asarray(t0, float), np.asarray(lo, float), np.asarray(up, float), par)
     if np.isfinite(f):
         p = t.size
@@ -499,7 +665,20 @@ def _move(th, t, f, fit, it: _It, par):
 
 
 def predictor(x, model: DaceModel) -> tuple[np.ndarray, np.ndarray]:
-    """DACE ``predictor``: predictions ŷ(x) and MSE at the rows of ``x`` (original units), shapes (k, q)."""
+    """DACE ``predictor``: predictions ŷ(x) and MSE at the rows of ``x`` (original units), shapes (k, q).
+
+    Parameters
+    ----------
+    x : array_like
+        (k, n) prediction sites, in the inputs' units.
+    model : DaceModel
+        The fitted model.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Predictions (responses' units) and MSE (squared units).
+    """
     x = np.atleast_2d(np.asarray(x, dtype=float))
     sx = (x - model.Ssc[0]) / model.Ssc[1]
     k, n = sx.shape

@@ -25,7 +25,17 @@ _MAX_EXHAUSTIVE = 4000  # candidate generating vectors tried exhaustively; beyon
 
 
 def full_grid(levels: Mapping[str, Sequence[float]]) -> pd.DataFrame:
-    """Every combination of the given levels (first factor varies slowest), one column per factor."""
+    """Every combination of the given levels (first factor varies slowest), one column per factor.
+
+    Parameters
+    ----------
+    levels : Mapping of str to sequence of float
+        Factor name -> its distinct levels, in the factor's own unit.
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     if not isinstance(levels, Mapping) or not levels:
         raise InputError("levels must be a non-empty mapping {factor name: sequence of levels}")
     cols = {}
@@ -41,7 +51,21 @@ def full_grid(levels: Mapping[str, Sequence[float]]) -> pd.DataFrame:
 
 
 def latin_hypercube(n: int, bounds: Mapping[str, tuple[float, float]], seed: int = 0) -> pd.DataFrame:
-    """Random Latin hypercube of ``n`` points in the box ``bounds`` (``scipy.stats.qmc.LatinHypercube``, seeded)."""
+    """Random Latin hypercube of ``n`` points in the box ``bounds`` (``scipy.stats.qmc.LatinHypercube``, seeded).
+
+    Parameters
+    ----------
+    n : int
+        Number of points.
+    bounds : Mapping of str to tuple of float
+        Factor name -> (low, high), in the factor's own unit (e.g. mm, km/h).
+    seed : int, optional
+        Random seed.
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     from scipy.stats import qmc
 
     n = _count(n)
@@ -51,14 +75,37 @@ def latin_hypercube(n: int, bounds: Mapping[str, tuple[float, float]], seed: int
 
 
 def coprimes(n: int) -> list[int]:
-    """The integers 1 <= h < n with gcd(h, n) = 1 (for n = 1: [1])."""
+    """The integers 1 <= h < n with gcd(h, n) = 1 (for n = 1: [1]).
+
+    Parameters
+    ----------
+    n : int
+        A positive integer.
+
+    Returns
+    -------
+    list of int
+    """
     if n == 1:
         return [1]
     return [h for h in range(1, n) if math.gcd(h, n) == 1]
 
 
 def glp_lattice(n: int, h: Sequence[int]) -> np.ndarray:
-    """Good-lattice-point set in [0, 1]^s: x_kj = (2·u_kj − 1)/(2n), u_kj = k·h_j mod n (0 → n), k = 1..n."""
+    """Good-lattice-point set in [0, 1]^s: x_kj = (2·u_kj − 1)/(2n), u_kj = k·h_j mod n (0 → n), k = 1..n.
+
+    Parameters
+    ----------
+    n : int
+        Number of points.
+    h : sequence of int
+        Generating vector.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, s) points in [0, 1]^s.
+    """
     k = np.arange(1, n + 1)[:, None]
     u = (k * np.asarray(h, dtype=np.int64)[None, :]) % n
     u[u == 0] = n
@@ -66,7 +113,18 @@ def glp_lattice(n: int, h: Sequence[int]) -> np.ndarray:
 
 
 def centred_l2_discrepancy(x: np.ndarray) -> float:
-    """Centred L2 discrepancy CD2 of points in [0, 1]^s (Hickernell 1998) via scipy.stats.qmc.discrepancy."""
+    """Centred L2 discrepancy CD2 of points in [0, 1]^s (Hickernell 1998) via scipy.stats.qmc.discrepancy.
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        (n, s) points in [0, 1]^s.
+
+    Returns
+    -------
+    float
+        CD2 [1].
+    """
     from scipy.stats import qmc
 
     return float(qmc.discrepancy(np.asarray(x, dtype=float), method="CD"))
@@ -79,6 +137,20 @@ def uniform_design_unit(n: int, s: int, seed: int = 0) -> tuple[np.ndarray, tupl
     Korobov power generators h = (1, a, a², ..., a^(s−1)) mod n for every a coprime to n (Fang et al. 2006,
     Section 3.3.3). ``seed`` only breaks the remaining case where s exceeds the number of coprimes (then columns
     repeat generators at random and the design is not a U-type design in every column pair).
+
+    Parameters
+    ----------
+    n : int
+        Number of runs.
+    s : int
+        Number of factors.
+    seed : int, optional
+        Random seed (only for s above the number of coprimes).
+
+    Returns
+    -------
+    tuple
+        Points (n, s) in [0, 1]^s and the generating vector h.
     """
     n = _count(n)
     if s < 1:
@@ -111,6 +183,19 @@ def uniform_design(n: int, bounds: Mapping[str, tuple[float, float]], seed: int 
     """Uniform design of ``n`` runs (GLP, minimum centred L2 discrepancy) scaled to ``bounds``.
 
     Each column takes the n levels low + (2i − 1)/(2n)·(high − low), i = 1..n, once each.
+
+    Parameters
+    ----------
+    n : int
+        Number of runs.
+    bounds : Mapping of str to tuple of float
+        Factor name -> (low, high), in the factor's own unit (e.g. mm, km/h).
+    seed : int, optional
+        Random seed.
+
+    Returns
+    -------
+    pandas.DataFrame
     """
     n = _count(n)
     names, lo, hi = _bounds(bounds)
