@@ -31,7 +31,22 @@ from .store import RunStore, write_json_atomic
 
 
 def unit_coords(cfg: CampaignConfig, points: list[dict[str, Any]], inputs: tuple[str, ...]) -> np.ndarray:
-    """Points mapped to the unit cube of the inputs' ranges."""
+    """Points mapped to the unit cube of the inputs' ranges.
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    points : list of dict
+        Design points, input name -> value in the input's unit.
+    inputs : tuple of str
+        The varied inputs.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, d) coordinates in [0, 1]^d.
+    """
     X = np.array([[float(p[a]) for a in inputs] for p in points], dtype=float).reshape(len(points), len(inputs))
     lo = np.array([cfg.vary[a].bounds[0] for a in inputs])
     hi = np.array([cfg.vary[a].bounds[1] for a in inputs])
@@ -40,7 +55,19 @@ def unit_coords(cfg: CampaignConfig, points: list[dict[str, Any]], inputs: tuple
 
 
 def snap_to_candidates(U: np.ndarray, C: np.ndarray) -> list[int]:
-    """Indices of the nearest distinct candidate (unit coords) to each point of ``U``, in order."""
+    """Indices of the nearest distinct candidate (unit coords) to each point of ``U``, in order.
+
+    Parameters
+    ----------
+    U : numpy.ndarray
+        (k, d) points in unit coordinates.
+    C : numpy.ndarray
+        (m, d) candidates in unit coordinates.
+
+    Returns
+    -------
+    list of int
+    """
     taken: list[int] = []
     for u in U:
         d = np.sum((C - u) ** 2, axis=1)
@@ -52,7 +79,20 @@ def snap_to_candidates(U: np.ndarray, C: np.ndarray) -> list[int]:
 
 
 def loo_nrmse(model: Any, y: np.ndarray) -> float:
-    """LOO RMSE of a fitted surrogate divided by the range of its training responses (inf if not available)."""
+    """LOO RMSE of a fitted surrogate divided by the range of its training responses (inf if not available).
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate.
+    y : numpy.ndarray
+        Its training responses (the index's unit).
+
+    Returns
+    -------
+    float
+        Normalised leave-one-out RMSE [1].
+    """
     rng = float(np.nanmax(y) - np.nanmin(y)) if len(y) else 0.0
     try:
         rmse = float(model.loo()["rmse"])
@@ -84,6 +124,31 @@ def propose(
     """Pick up to ``batch`` candidate indices (among ``available``) with the largest normalised uncertainty score.
 
     ``C`` are the candidates in input units (what the models take), ``U_cand`` the same in unit coords.
+
+    Parameters
+    ----------
+    models : dict of str to Kriging
+        Fitted surrogate per index.
+    ys : dict of str to numpy.ndarray
+        Training responses per index.
+    X_done : numpy.ndarray
+        Inputs of the runs done, in input units.
+    U_done : numpy.ndarray
+        The same in unit coordinates.
+    C : numpy.ndarray
+        Candidates in input units.
+    U_cand : numpy.ndarray
+        Candidates in unit coordinates.
+    available : numpy.ndarray
+        Indices of the candidates still free.
+    batch : int
+        Number of points to propose.
+    criterion : str, optional
+        Uncertainty score, e.g. ``"mse"``.
+
+    Returns
+    -------
+    list of int
     """
     score = np.zeros(len(C))
     for q, model in models.items():
@@ -143,7 +208,41 @@ def run_adaptive(
     client: Any,
     t0: float,
 ):
-    """The adaptive loop inside :func:`trackdamage.campaign.runner.run_campaign` (design kind ``adaptive``)."""
+    """The adaptive loop inside :func:`trackdamage.campaign.runner.run_campaign` (design kind ``adaptive``).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    directory : pathlib.Path
+        The campaign folder.
+    store : RunStore
+        The campaign's run store.
+    executor : str
+        ``"serial"``, ``"process"`` or ``"dask"``.
+    workers : int
+        Number of worker processes.
+    scheduler : str or None
+        Address of a dask scheduler.
+    run_fn : callable or None
+        Run function ``config dict -> summary dict``; default the engine.
+    engine_version : str
+        Version string of the engine (part of every run id).
+    retry_failed : bool
+        Run failed runs again.
+    report : bool
+        Write the report at the end.
+    progress : bool or None
+        Draw the progress line (None: on a terminal).
+    client : dask.distributed.Client or None
+        An existing dask client.
+    t0 : float
+        Start time of the campaign (``time.time()``) [s].
+
+    Returns
+    -------
+    CampaignResult
+    """
     from .design import plan_runs
     from .report import ConstantResponse, fit_surrogates, head_mode, index_reasons, noisy_mode, table_with_indices
     from .execute import execute_plan, finish

@@ -338,11 +338,32 @@ class CampaignConfig(InputModel):
     # --- I/O ---------------------------------------------------------------------------------------------------
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> "CampaignConfig":
-        """Validate a mapping; raise :class:`InputError` naming the bad key and value."""
+        """Validate a mapping; raise :class:`InputError` naming the bad key and value.
+
+        Parameters
+        ----------
+        data : dict
+            Campaign configuration keys and values (km/h, mm, as the fields of this class).
+
+        Returns
+        -------
+        CampaignConfig
+        """
         return validated(cls, data)
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "CampaignConfig":
+        """Read and validate a campaign TOML file.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The TOML file.
+
+        Returns
+        -------
+        CampaignConfig
+        """
         return cls.from_dict(read_toml(path))
 
     def with_overrides(
@@ -356,7 +377,27 @@ class CampaignConfig(InputModel):
         replicates: int | None = None,
     ) -> "CampaignConfig":
         """A copy for a quick study: replace the levels of some inputs (the design becomes a grid), or base values,
-        or the number of replicates."""
+        or the number of replicates.
+
+        Parameters
+        ----------
+        speeds : list of float, optional
+            Speed levels [km/h].
+        flat_lengths : list of float, optional
+            Flat length levels [mm].
+        distance_m : float, optional
+            Distance run per simulation [m].
+        vary : dict of str to list, optional
+            Levels of other inputs, in their units.
+        base : dict, optional
+            Base values of run configuration keys.
+        replicates : int, optional
+            Replicates per design point.
+
+        Returns
+        -------
+        CampaignConfig
+        """
         data = self.model_dump(mode="python")
         if replicates is not None:
             data["replicates"] = replicates
@@ -407,5 +448,15 @@ def _drop_none(data: Any) -> Any:
 
 
 def load_campaign(path: str | Path) -> CampaignConfig:
-    """Read and validate a campaign TOML file."""
+    """Read and validate a campaign TOML file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The TOML file.
+
+    Returns
+    -------
+    CampaignConfig
+    """
     return CampaignConfig.from_toml(path)

@@ -36,7 +36,22 @@ class PlannedRun:
 
 
 def design_points(cfg: CampaignConfig, *, kind: str | None = None, n: int | None = None) -> list[dict[str, Any]]:
-    """The design's points, in a deterministic order (grid: last axis fastest)."""
+    """The design's points, in a deterministic order (grid: last axis fastest).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    kind : str, optional
+        Design kind overriding the configuration's.
+    n : int, optional
+        Number of points overriding the configuration's.
+
+    Returns
+    -------
+    list of dict
+        Input name -> value, in the input's unit (km/h, mm, ...).
+    """
     kind = kind or cfg.design.kind
     axes = cfg.axes
     if kind == "grid":
@@ -67,7 +82,24 @@ def design_points(cfg: CampaignConfig, *, kind: str | None = None, n: int | None
 
 
 def unit_design(kind: str, n: int, dim: int, seed: int) -> np.ndarray:
-    """``n`` points in the unit cube [0, 1]^dim from :mod:`trackdamage.surrogate` (uniform design or LHS)."""
+    """``n`` points in the unit cube [0, 1]^dim from :mod:`trackdamage.surrogate` (uniform design or LHS).
+
+    Parameters
+    ----------
+    kind : str
+        ``"uniform"`` or ``"lhs"``.
+    n : int
+        Number of points.
+    dim : int
+        Dimension.
+    seed : int
+        Random seed.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, dim) points in [0, 1]^dim.
+    """
     from .. import surrogate
 
     bounds = {f"x{k}": (0.0, 1.0) for k in range(dim)}
@@ -82,7 +114,19 @@ def unit_design(kind: str, n: int, dim: int, seed: int) -> np.ndarray:
 
 
 def scale_points(cfg: CampaignConfig, unit: np.ndarray) -> list[dict[str, Any]]:
-    """Map points of the unit cube onto the ranges of the varied inputs (rounded to 1e-6 of the range)."""
+    """Map points of the unit cube onto the ranges of the varied inputs (rounded to 1e-6 of the range).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    unit : numpy.ndarray
+        (n, d) points in [0, 1]^d.
+
+    Returns
+    -------
+    list of dict
+    """
     axes = cfg.axes
     pts = []
     for row in np.atleast_2d(unit):
@@ -113,7 +157,19 @@ def _list_point(cfg: CampaignConfig, p: Any, i: int) -> dict[str, Any]:
 
 
 def replicate_configs(rc: RunConfig, n: int) -> list[RunConfig]:
-    """The ``n`` replicates of a run: seeds ``rc.seed + r``, r = 0..n-1 (replicate 0 is ``rc`` itself, same run id)."""
+    """The ``n`` replicates of a run: seeds ``rc.seed + r``, r = 0..n-1 (replicate 0 is ``rc`` itself, same run id).
+
+    Parameters
+    ----------
+    rc : RunConfig
+        The run configuration of replicate 0.
+    n : int
+        Number of replicates.
+
+    Returns
+    -------
+    list of RunConfig
+    """
     return [rc] + [rc.updated(seed=rc.seed + r) for r in range(1, n)]
 
 
@@ -122,6 +178,19 @@ def plan_runs(cfg: CampaignConfig, engine_version: str, points: list[dict[str, A
     replicates if the design does not contain it. In plan order: point by point, replicates together.
 
     Points that give the same configuration (hence the same run id) appear once.
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    engine_version : str
+        Version string of the engine (part of every run id).
+    points : list of dict, optional
+        Design points; default :func:`design_points`.
+
+    Returns
+    -------
+    list of PlannedRun
     """
     base = cfg.base_run()
     pts = design_points(cfg) if points is None else points

@@ -44,7 +44,25 @@ def check_campaign(cfg, workers: int | None = None, max_steps_: float | None = N
                    max_runs_: float | None = None, simulate: bool = True) -> CampaignEstimate:
     """Count a campaign's runs (refused above the run limit before any list is built), then, for a simulated
     campaign, check every design point's steps against the step limit and estimate the wall time over ``workers``
-    cores (default: all) at :data:`~trackdamage.preflight.REAL_TIME_FACTOR`."""
+    cores (default: all) at :data:`~trackdamage.preflight.REAL_TIME_FACTOR`.
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The campaign configuration.
+    workers : int, optional
+        Number of cores; default all.
+    max_steps_ : float, optional
+        Step limit per run.
+    max_runs_ : float, optional
+        Run limit.
+    simulate : bool, optional
+        The campaign runs the engine (check steps and estimate the time).
+
+    Returns
+    -------
+    CampaignEstimate
+    """
     from .design import design_points
 
     n = check_run_count(campaign_run_count(cfg), max_runs_)
@@ -84,7 +102,17 @@ def check_campaign(cfg, workers: int | None = None, max_steps_: float | None = N
 
 
 def campaign_warning(est: CampaignEstimate) -> str | None:
-    """One line for stderr when the campaign is expected to take more than :data:`WARN_CAMPAIGN_SECONDS`."""
+    """One line for stderr when the campaign is expected to take more than :data:`WARN_CAMPAIGN_SECONDS`.
+
+    Parameters
+    ----------
+    est : CampaignEstimate
+        The estimate of :func:`check_campaign`.
+
+    Returns
+    -------
+    str or None
+    """
     if est.wall_s <= WARN_CAMPAIGN_SECONDS:
         return None
     return (f"warning: {est.runs} runs, {est.sim_s:.3g} s simulated, expected to take about {est.wall_s / 3600:.1f} h "

@@ -38,6 +38,19 @@ class CampaignResult:
 
 
 def task_of(run: PlannedRun, engine_version: str) -> dict[str, Any]:
+    """The task dict a worker runs for ``run``.
+
+    Parameters
+    ----------
+    run : PlannedRun
+        The planned run.
+    engine_version : str
+        Version string of the engine (part of every run id).
+
+    Returns
+    -------
+    dict
+    """
     return {
         "run_id": run.run_id,
         "engine_version": engine_version,
@@ -62,7 +75,31 @@ def dispatch(
     progress: Progress,
     client: Any = None,
 ) -> int:
-    """Run ``tasks`` on the chosen executor; the parent writes any record a worker could not. Returns how many ran."""
+    """Run ``tasks`` on the chosen executor; the parent writes any record a worker could not. Returns how many ran.
+
+    Parameters
+    ----------
+    tasks : list of dict
+        The tasks (:func:`task_of`).
+    store : RunStore
+        The campaign's run store.
+    executor : str
+        ``"serial"``, ``"process"`` or ``"dask"``.
+    workers : int
+        Number of worker processes.
+    scheduler : str or None
+        Address of a dask scheduler.
+    run_fn : callable or None
+        Run function ``config dict -> summary dict``; default the engine.
+    progress : Progress
+        The progress line.
+    client : dask.distributed.Client, optional
+        An existing dask client.
+
+    Returns
+    -------
+    int
+    """
     if executor not in ex.EXECUTORS:
         raise InputError(f"unknown executor {executor!r}: use {', '.join(ex.EXECUTORS)}")
     store_dir = str(store.root)
@@ -104,7 +141,39 @@ def execute_plan(
     directory: Path,
     cfg: CampaignConfig,
 ) -> int:
-    """Dispatch the runs of ``plan`` not yet in the store; on an interrupt, write the table of what exists, re-raise."""
+    """Dispatch the runs of ``plan`` not yet in the store; on an interrupt, write the table of what exists, re-raise.
+
+    Parameters
+    ----------
+    plan : list of PlannedRun
+        The campaign's planned runs, in plan order.
+    store : RunStore
+        The campaign's run store.
+    engine_version : str
+        Version string of the engine (part of every run id).
+    executor : str
+        ``"serial"``, ``"process"`` or ``"dask"``.
+    workers : int
+        Number of worker processes.
+    scheduler : str or None
+        Address of a dask scheduler.
+    run_fn : callable or None
+        Run function ``config dict -> summary dict``; default the engine.
+    retry_failed : bool
+        Run failed runs again.
+    progress : bool or None
+        Draw the progress line (None: on a terminal).
+    client : dask.distributed.Client or None
+        An existing dask client.
+    directory : pathlib.Path
+        The campaign folder.
+    cfg : CampaignConfig
+        The validated campaign configuration.
+
+    Returns
+    -------
+    int
+    """
     stored = {}
     for r in plan:  # a record that fails verification counts as absent (and goes to quarantine): it runs again
         rec = store.read(r.run_id) if store.has(r.run_id) else None
@@ -153,7 +222,33 @@ def finish(
     report: bool,
     extra: dict[str, Any] | None = None,
 ) -> CampaignResult:
-    """Write the table (with indices) and, if asked, the report; return the result."""
+    """Write the table (with indices) and, if asked, the report; return the result.
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    directory : pathlib.Path
+        The campaign folder.
+    store : RunStore
+        The campaign's run store.
+    plan : list of PlannedRun
+        The campaign's planned runs, in plan order.
+    engine_version : str
+        Version string of the engine (part of every run id).
+    n_computed : int
+        Runs computed in this session.
+    t0 : float
+        Start time (``time.time()``) [s].
+    report : bool
+        Write the report.
+    extra : dict, optional
+        Extra entries of the summary.
+
+    Returns
+    -------
+    CampaignResult
+    """
     from .report import make_report, table_with_indices
 
     runs, table = campaign_tables(plan, store, cfg)

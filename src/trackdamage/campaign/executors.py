@@ -31,7 +31,18 @@ DASK_CONNECT_TIMEOUT = "10s"
 
 
 def engine_run(config: dict[str, Any]) -> dict[str, Any]:
-    """The default run function: the real engine's :func:`trackdamage.simulation.run_summary`."""
+    """The default run function: the real engine's :func:`trackdamage.simulation.run_summary`.
+
+    Parameters
+    ----------
+    config : dict
+        A run configuration (km/h, mm, as :class:`~trackdamage.config.RunConfig`).
+
+    Returns
+    -------
+    dict
+        The run summary.
+    """
     from ..config import RunConfig
     from ..simulation import run_summary
 
@@ -51,6 +62,20 @@ def execute_task(task: dict[str, Any], store_dir: str | None, run_fn: RunFn | No
     A :class:`~trackdamage.errors.TrackdamageError` (divergence, bad input) or any other exception of the run
     becomes a ``failed`` record with the error's type and message; the campaign goes on. KeyboardInterrupt and
     SystemExit are not caught: an interrupted run leaves no record and is pending on restart.
+
+    Parameters
+    ----------
+    task : dict
+        The task (run id, engine version, config).
+    store_dir : str or None
+        The run store folder.
+    run_fn : callable, optional
+        Run function; default :func:`engine_run`.
+
+    Returns
+    -------
+    dict
+        The record.
     """
     fn = run_fn or engine_run
     t0 = time.perf_counter()
@@ -106,6 +131,21 @@ def _jsonable(d: dict[str, Any]) -> dict[str, Any]:
 
 # ----------------------------------------------------------------------------------------------------------------
 def run_serial(tasks: Iterable[dict[str, Any]], store_dir: str, run_fn: RunFn | None) -> Iterator[dict[str, Any]]:
+    """Run ``tasks`` one after the other in this process; yields their records.
+
+    Parameters
+    ----------
+    tasks : iterable of dict
+        The tasks.
+    store_dir : str
+        The run store folder.
+    run_fn : callable or None
+        Run function; default :func:`engine_run`.
+
+    Yields
+    ------
+    dict
+    """
     for task in tasks:
         yield execute_task(task, store_dir, run_fn)
 
@@ -179,7 +219,23 @@ def _end_workers(pool: ProcessPoolExecutor) -> None:
 def run_process_pool(
     tasks: list[dict[str, Any]], store_dir: str, run_fn: RunFn | None, workers: int
 ) -> Iterator[dict[str, Any]]:
-    """Local process pool; at most ``2*workers`` tasks in flight so an interrupt loses little queued work."""
+    """Local process pool; at most ``2*workers`` tasks in flight so an interrupt loses little queued work.
+
+    Parameters
+    ----------
+    tasks : list of dict
+        The tasks.
+    store_dir : str
+        The run store folder.
+    run_fn : callable or None
+        Run function; default :func:`engine_run`.
+    workers : int
+        Number of processes.
+
+    Yields
+    ------
+    dict
+    """
     from concurrent.futures.process import BrokenProcessPool
 
     pending = list(tasks)[::-1]
@@ -251,7 +307,27 @@ def run_dask(
     workers: int | None = None,
     client: Any = None,
 ) -> Iterator[dict[str, Any]]:
-    """Dask distributed: an existing ``client``, a scheduler at ``scheduler``, or a LocalCluster on this machine."""
+    """Dask distributed: an existing ``client``, a scheduler at ``scheduler``, or a LocalCluster on this machine.
+
+    Parameters
+    ----------
+    tasks : list of dict
+        The tasks.
+    store_dir : str
+        The run store folder.
+    run_fn : callable or None
+        Run function; default :func:`engine_run`.
+    scheduler : str, optional
+        Address of a dask scheduler.
+    workers : int, optional
+        Number of workers of a local cluster.
+    client : dask.distributed.Client, optional
+        An existing client.
+
+    Yields
+    ------
+    dict
+    """
     try:
         from distributed import Client, LocalCluster, as_completed
     except ImportError:  # pragma: no cover - depends on the install

@@ -29,7 +29,18 @@ def _table() -> dict[tuple[float, float], dict[str, float]]:
 
 
 def paper_table_run(config: dict[str, Any]) -> dict[str, Any]:
-    """Summary of the run at ``config['speed_kmh']``, ``config['flat_length_mm']`` from Table B1 of Ye et al."""
+    """Summary of the run at ``config['speed_kmh']``, ``config['flat_length_mm']`` from Table B1 of Ye et al.
+
+    Parameters
+    ----------
+    config : dict
+        A run configuration with ``speed_kmh`` [km/h] and ``flat_length_mm`` [mm].
+
+    Returns
+    -------
+    dict
+        The summary (schema units).
+    """
     key = (float(config.get("speed_kmh", 30.0)), float(config.get("flat_length_mm", 0.0)))
     row = _table().get(key)
     if row is None:

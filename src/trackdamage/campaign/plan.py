@@ -22,7 +22,17 @@ PLAN_SCHEMA = 1
 
 def campaign_identity(cfg: CampaignConfig) -> str:
     """The hash that says which campaign a folder belongs to: SHA-256 of the validated config (canonical JSON, sorted
-    keys) without ``replicates`` (see the module docstring)."""
+    keys) without ``replicates`` (see the module docstring).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+
+    Returns
+    -------
+    str
+    """
     return hashlib.sha256(json.dumps(_identity_dict(cfg), sort_keys=True).encode()).hexdigest()[:16]
 
 
@@ -54,6 +64,19 @@ def _differences(a: Any, b: Any, prefix: str = "") -> list[str]:
 
 
 def write_plan(directory: Path, cfg: CampaignConfig, plan: list[PlannedRun], engine_version: str) -> None:
+    """Write ``campaign.json`` and ``plan.json`` into ``directory`` atomically.
+
+    Parameters
+    ----------
+    directory : pathlib.Path
+        The campaign folder.
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    plan : list of PlannedRun
+        The campaign's planned runs, in plan order.
+    engine_version : str
+        Version string of the engine (part of every run id).
+    """
     ident = campaign_identity(cfg)
     write_json_atomic(
         directory / "campaign.json",
@@ -87,7 +110,17 @@ CAMPAIGN_OPTIONAL = {"campaign_hash": (str,)}
 
 def check_plan(data: Any) -> tuple[list[PlannedRun] | None, str | None]:
     """``(runs, None)`` for a valid plan.json content, else ``(None, why)``: fields and types, schema, and every
-    run's config (validated as a RunConfig) hashing with the plan's engine version to its run id."""
+    run's config (validated as a RunConfig) hashing with the plan's engine version to its run id.
+
+    Parameters
+    ----------
+    data : object
+        Parsed content of plan.json.
+
+    Returns
+    -------
+    tuple
+    """
     from ..config import RunConfig
 
     why = check_fields(data, PLAN_FIELDS, PLAN_OPTIONAL)
@@ -117,7 +150,17 @@ def check_plan(data: Any) -> tuple[list[PlannedRun] | None, str | None]:
 
 
 def check_campaign(data: Any) -> tuple[CampaignConfig | None, str | None]:
-    """``(config, None)`` for a valid campaign.json content, else ``(None, why)``."""
+    """``(config, None)`` for a valid campaign.json content, else ``(None, why)``.
+
+    Parameters
+    ----------
+    data : object
+        Parsed content of campaign.json.
+
+    Returns
+    -------
+    tuple
+    """
     why = check_fields(data, CAMPAIGN_FIELDS, CAMPAIGN_OPTIONAL)
     if why is None and data["schema"] != PLAN_SCHEMA:
         why = f"schema {data['schema']!r} is not {PLAN_SCHEMA}"
@@ -144,7 +187,17 @@ def _recover_hint(directory: Path) -> str:
 
 
 def read_plan(directory: str | Path) -> tuple[dict[str, Any], list[PlannedRun]]:
-    """Read and verify ``DIR/plan.json`` (for status and report); :class:`InputError` if it is missing or bad."""
+    """Read and verify ``DIR/plan.json`` (for status and report); :class:`InputError` if it is missing or bad.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    tuple
+    """
     d = Path(directory)
     p = d / "plan.json"
     if not p.is_file():
@@ -156,7 +209,17 @@ def read_plan(directory: str | Path) -> tuple[dict[str, Any], list[PlannedRun]]:
 
 
 def read_campaign(directory: str | Path) -> tuple[dict[str, Any], CampaignConfig]:
-    """Read and verify ``DIR/campaign.json``; :class:`InputError` if it is missing or bad."""
+    """Read and verify ``DIR/campaign.json``; :class:`InputError` if it is missing or bad.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    tuple
+    """
     d = Path(directory)
     p = d / "campaign.json"
     if not p.is_file():
@@ -168,11 +231,32 @@ def read_campaign(directory: str | Path) -> tuple[dict[str, Any], CampaignConfig
 
 
 def read_campaign_config(directory: str | Path) -> CampaignConfig:
+    """The verified campaign configuration of a folder (:func:`read_campaign`).
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    CampaignConfig
+    """
     return read_campaign(directory)[1]
 
 
 def read_verified_folder(directory: str | Path) -> tuple[CampaignConfig, dict[str, Any], list[PlannedRun]]:
-    """campaign.json and plan.json of a folder, each verified, and consistent (same engine version)."""
+    """campaign.json and plan.json of a folder, each verified, and consistent (same engine version).
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    tuple
+    """
     meta_c, cfg = read_campaign(directory)
     meta, plan = read_plan(directory)
     if meta_c["engine_version"] != meta["engine_version"]:

@@ -21,6 +21,21 @@ class Progress:
 
     The ETA is the mean wall time per finished run (of this session) times the runs left. Silent unless ``stream`` is
     a terminal or ``force`` is set.
+
+    Parameters
+    ----------
+    total : int
+        Number of runs of the campaign.
+    already_done : int, optional
+        Runs done before this session.
+    already_failed : int, optional
+        Runs failed before this session.
+    stream : TextIO, optional
+        Where to draw; default stderr.
+    force : bool, optional
+        Draw even when ``stream`` is not a terminal.
+    width : int, optional
+        Width of the bar [characters].
     """
 
     def __init__(self, total: int, already_done: int = 0, already_failed: int = 0, stream: TextIO | None = None, force: bool = False, width: int = 30):
@@ -57,6 +72,13 @@ class Progress:
         )
 
     def update(self, status: str) -> None:
+        """Count one finished run and redraw.
+
+        Parameters
+        ----------
+        status : str
+            ``"done"`` or ``"failed"``.
+        """
         self.new += 1
         if status == "done":
             self.done += 1

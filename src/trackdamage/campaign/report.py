@@ -26,13 +26,37 @@ from .store import write_json_atomic
 from .table import add_indices
 
 def table_with_indices(table: pd.DataFrame, cfg: CampaignConfig, engine_version: str) -> pd.DataFrame:
-    """The table with q_TS, q_TCF, q_AW, q_RCF relative to the campaign's baseline run (NaN where not computable)."""
+    """The table with q_TS, q_TCF, q_AW, q_RCF relative to the campaign's baseline run (NaN where not computable).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    engine_version : str
+        Version string of the engine (part of every run id).
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     bid = cfg.baseline_run().run_id(engine_version)
     return add_indices(table, bid)
 
 
 def index_reasons(table: pd.DataFrame) -> dict[str, str]:
-    """``{index: why it is NaN (in every row or in some)}`` of a table made by :func:`table_with_indices`."""
+    """``{index: why it is NaN (in every row or in some)}`` of a table made by :func:`table_with_indices`.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+
+    Returns
+    -------
+    dict
+    """
     return dict(table.attrs.get("index_reasons") or {})
 
 
@@ -47,13 +71,33 @@ class NotComputable(ConstantResponse):
 
 
 def noisy_mode(cfg: CampaignConfig) -> bool:
-    """Whether the campaign's ml surrogates carry the replicate noise (replicates > 1 and "ml" among the modes)."""
+    """Whether the campaign's ml surrogates carry the replicate noise (replicates > 1 and "ml" among the modes).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+
+    Returns
+    -------
+    bool
+    """
     return cfg.replicates > 1 and "ml" in cfg.surrogate.modes
 
 
 def head_mode(cfg: CampaignConfig) -> str:
     """The mode of the maps, headline and adaptive design: ml when it carries the replicate noise, else dace if
-    listed, else the first mode."""
+    listed, else the first mode.
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+
+    Returns
+    -------
+    str
+    """
     modes = cfg.surrogate.modes
     if noisy_mode(cfg):
         return "ml"
@@ -75,6 +119,27 @@ def fit_surrogates(
     message instead of a model. ``mode`` ("dace" | "ml") overrides ``options["mode"]``. ``noise``: fit with the
     per-point noise variance column ``<index>_noise_var`` (replicated campaigns; ml mode only). ``reasons``
     (:func:`index_reasons`): an index that is NaN in every finished run is skipped with its reason.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    inputs : tuple of str
+        Input columns.
+    indices : tuple of str
+        Index columns to fit.
+    options : dict, optional
+        Kriging options.
+    mode : str, optional
+        Fitting mode (``"dace"`` or ``"ml"``).
+    noise : bool, optional
+        Fit the replicate noise.
+    reasons : dict, optional
+        Why an index is NaN (:func:`index_reasons`).
+
+    Returns
+    -------
+    dict
     """
     from ..surrogate import Kriging
 
@@ -113,11 +178,40 @@ def fit_surrogates(
 
 
 def map_axes(cfg: CampaignConfig, inputs: tuple[str, ...], n: int) -> list[np.ndarray]:
+    """Grid values of each input over its range, ``n`` per axis.
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    inputs : tuple of str
+        Input names.
+    n : int
+        Points per axis.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        In the inputs' units.
+    """
     return [np.linspace(*cfg.vary[a].bounds, n) for a in inputs]
 
 
 def predict_map(model: Any, axes_values: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """Mean and RMSE (sqrt of the Kriging MSE, Eq. 13) on the tensor grid of ``axes_values`` (ij indexing)."""
+    """Mean and RMSE (sqrt of the Kriging MSE, Eq. 13) on the tensor grid of ``axes_values`` (ij indexing).
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate.
+    axes_values : list of numpy.ndarray
+        Grid values per input, in the inputs' units.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Mean and RMSE (the index's unit).
+    """
     mesh = np.meshgrid(*axes_values, indexing="ij")
     X = np.column_stack([m.ravel() for m in mesh])  # columns in the order the model was fitted with
     mean, std = model.predict(X, return_std=True)
@@ -131,6 +225,19 @@ def headline(table: pd.DataFrame, models: dict[str, Any], cfg: CampaignConfig) -
     Returns ``(headline, table_values)`` with the keys of ``trackdamage paper``'s summary: ``q_TS_40mm_90kmh`` (and
     ``_rmse``), ``q_TCF_...``, ``q_AW_...`` where the design box holds 40 mm x 90 km/h, and ``q_RCF_max`` (maximum
     of the surrogate over the design box, and the largest simulated value).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    models : dict
+        Fitted surrogate per index.
+    cfg : CampaignConfig
+        The validated campaign configuration.
+
+    Returns
+    -------
+    tuple of dict
     """
     from ..paper import maximise_over_box, samples_to_inputs
 
@@ -179,6 +286,26 @@ def make_report(
     ``summary.json`` has the shape :func:`trackdamage.paper.run_paper` writes (source, software, inputs, design_box,
     baseline, n_runs, surrogate, indices[q][mode], headline, paper, files) with ``table_b1`` replaced by ``table``
     (the same numbers from our own runs) and a ``campaign`` section (design, counts, engine version).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    directory : str or pathlib.Path
+        The campaign folder.
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    engine_version : str
+        Version string of the engine (part of every run id).
+    extra : dict, optional
+        Extra entries of summary.json.
+    runs : pandas.DataFrame, optional
+        The per-run table.
+
+    Returns
+    -------
+    dict
+        The summary.
     """
     from .. import __version__
     from ..paper import PAPER_STATEMENTS, model_report
@@ -283,7 +410,17 @@ def make_report(
 
 def noise_report(model: Any) -> dict[str, Any] | None:
     """The noise of a fitted surrogate for summary.json: None for an interpolating model, else the estimated
-    nugget λ (noise_level) and the mean and largest per-point noise variance (in the index's unit squared)."""
+    nugget λ (noise_level) and the mean and largest per-point noise variance (in the index's unit squared).
+
+    Parameters
+    ----------
+    model : Kriging
+        A fitted surrogate.
+
+    Returns
+    -------
+    dict or None
+    """
     nv = np.asarray(getattr(model, "noise_variance_", np.zeros(1)), dtype=float)
     if not np.any(nv > 0):
         return None
@@ -319,7 +456,26 @@ def draw_maps(
     inputs: tuple[str, ...],
     done: pd.DataFrame,
 ) -> dict[str, str]:
-    """Fig. 10 (predicted index) and Fig. 11 (RMSE) of Ye et al. 2021 as 2x2 panels of filled contours (PNG)."""
+    """Fig. 10 (predicted index) and Fig. 11 (RMSE) of Ye et al. 2021 as 2x2 panels of filled contours (PNG).
+
+    Parameters
+    ----------
+    figdir : pathlib.Path
+        Folder of the figures.
+    maps : dict
+        Index -> (mean, RMSE) grids.
+    axes_values : list of numpy.ndarray
+        Grid values per input.
+    inputs : tuple of str
+        Input names.
+    done : pandas.DataFrame
+        The runs done (drawn as dots).
+
+    Returns
+    -------
+    dict
+        Figure name -> file.
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -357,7 +513,24 @@ def draw_maps(
 
 
 def draw_paper_maps(cfg: CampaignConfig, figdir: Path, models: dict[str, Any], done: pd.DataFrame) -> dict[str, str]:
-    """One Fig. 10 and one Fig. 11 PNG per index, drawn by :mod:`trackdamage.plots.maps` (x = L_f, y = v)."""
+    """One Fig. 10 and one Fig. 11 PNG per index, drawn by :mod:`trackdamage.plots.maps` (x = L_f, y = v).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    figdir : pathlib.Path
+        Folder of the figures.
+    models : dict
+        Fitted surrogate per index.
+    done : pandas.DataFrame
+        The runs done (flat length in mm, speed in km/h).
+
+    Returns
+    -------
+    dict
+        Figure name -> file.
+    """
     from ..plots.maps import index_map_figure, rmse_map_figure, save_figure
 
     out = {}
@@ -377,7 +550,17 @@ def draw_paper_maps(cfg: CampaignConfig, figdir: Path, models: dict[str, Any], d
 
 
 def report_from_directory(directory: str | Path) -> dict[str, Any]:
-    """Rebuild table, indices and report of an existing campaign directory (``trackdamage campaign report``)."""
+    """Rebuild table, indices and report of an existing campaign directory (``trackdamage campaign report``).
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    dict
+    """
     from .plan import read_verified_folder
     from .store import RunStore
     from .table import campaign_tables, write_runs, write_table

@@ -150,6 +150,17 @@ class _DirLock:
 
 
 def resolve_workers(workers: int | None) -> int:
+    """The number of worker processes: ``workers``, or every core for None or 0.
+
+    Parameters
+    ----------
+    workers : int or None
+        Requested workers.
+
+    Returns
+    -------
+    int
+    """
     if workers is None or workers == 0:
         return os.cpu_count() or 1
     if workers < 0:
@@ -164,7 +175,17 @@ OWNED_FILES = ("campaign.json", "plan.json", "runs.csv", "table.csv", "table.par
 
 def archive_outputs(directory: Path) -> Path | None:
     """Move the folder's campaign files (:data:`OWNED_FILES`) to ``DIR/previous/<UTC time>[-n]/``; nothing is deleted.
-    Returns the archive folder, or None if there was nothing to move."""
+    Returns the archive folder, or None if there was nothing to move.
+
+    Parameters
+    ----------
+    directory : pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    pathlib.Path or None
+    """
     present = [n for n in OWNED_FILES if (directory / n).exists()]
     if not present:
         return None
@@ -192,6 +213,23 @@ def claim_directory(directory: Path, cfg: CampaignConfig, engine_version: str, *
       are keyed apart, its table would be replaced).
 
     Returns what was done: ``{"quarantined": [...], "archived": path or None}``.
+
+    Parameters
+    ----------
+    directory : pathlib.Path
+        The campaign folder.
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    engine_version : str
+        Version string of the engine (part of every run id).
+    force : bool, optional
+        Take over a folder of another campaign (its files archived).
+    source : str, optional
+        Where the configuration came from, for the messages.
+
+    Returns
+    -------
+    dict
     """
     info: dict[str, Any] = {"quarantined": [], "archived": None}
     old_hash = old_ev = None
@@ -268,6 +306,39 @@ def run_campaign(
     ``run_fn(config_dict) -> summary dict`` replaces the engine (tests, oracles); give ``engine_version`` with it so
     its records are keyed apart from the engine's. ``executor`` is ``serial``, ``process`` (default; ``workers``
     processes, all cores if None) or ``dask`` (a ``scheduler`` address, a ``client``, or a LocalCluster).
+
+    Parameters
+    ----------
+    cfg : CampaignConfig
+        The validated campaign configuration.
+    out_dir : str or pathlib.Path
+        The campaign folder.
+    executor : str, optional
+        ``"serial"``, ``"process"`` or ``"dask"``.
+    workers : int, optional
+        Number of worker processes; default every core.
+    scheduler : str, optional
+        Address of a dask scheduler.
+    run_fn : callable, optional
+        Run function ``config dict -> summary dict``; default the engine.
+    engine_version : str, optional
+        Engine version; default the package's.
+    retry_failed : bool, optional
+        Run failed runs again.
+    report : bool, optional
+        Write the report.
+    progress : bool, optional
+        Draw the progress line (None: on a terminal).
+    client : dask.distributed.Client, optional
+        An existing dask client.
+    force : bool, optional
+        Run in a folder of another campaign (its files archived).
+    source : str, optional
+        Where the configuration came from, for the messages.
+
+    Returns
+    -------
+    CampaignResult
     """
     t0 = time.perf_counter()
     directory = Path(out_dir)
@@ -323,7 +394,17 @@ def _run_locked(cfg, directory, store, *, executor, workers, scheduler, run_fn, 
 
 def campaign_status(directory: str | Path) -> dict[str, Any]:
     """What is done, failed and pending in a campaign directory (from plan.json and the run store), which records
-    fail verification (``invalid``: counted as pending, quarantined by the next run) and what is in quarantine."""
+    fail verification (``invalid``: counted as pending, quarantined by the next run) and what is in quarantine.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    dict
+    """
     meta, plan = read_plan(directory)
     store = RunStore(directory)
     replicates = int(meta.get("replicates", 1))

@@ -57,7 +57,15 @@ QUARANTINE = "quarantine"
 
 
 class StoreError(TrackdamageError, OSError):
-    """A campaign file could not be written (disk full, read-only, no permission); the message names the file."""
+    """A campaign file could not be written (disk full, read-only, no permission); the message names the file.
+
+    Parameters
+    ----------
+    message : str
+        The message, naming the file.
+    code : int, optional
+        The ``errno`` of the underlying OSError.
+    """
 
     def __init__(self, message: str, code: int | None = None):
         super().__init__(message)
@@ -65,13 +73,31 @@ class StoreError(TrackdamageError, OSError):
 
 
 def describe_os_error(exc: OSError) -> str:
-    """``exc``'s reason in words, e.g. "no space left on device" for ENOSPC."""
+    """``exc``'s reason in words, e.g. "no space left on device" for ENOSPC.
+
+    Parameters
+    ----------
+    exc : OSError
+        The error.
+
+    Returns
+    -------
+    str
+    """
     text = exc.strerror or (errno.errorcode.get(exc.errno or 0) if exc.errno else None) or str(exc) or type(exc).__name__
     return text[0].lower() + text[1:] if text else text
 
 
 def write_json_atomic(path: str | Path, data: Any) -> None:
-    """Write ``data`` as JSON to ``path`` atomically (temporary file, fsync, os.replace, fsync of the directory)."""
+    """Write ``data`` as JSON to ``path`` atomically (temporary file, fsync, os.replace, fsync of the directory).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+    data : object
+        JSON-serialisable data.
+    """
     path = Path(path)
     payload = (json.dumps(data, indent=1, sort_keys=True, allow_nan=True) + "\n").encode("utf-8")
     try:
@@ -116,7 +142,17 @@ def _fsync_dir(directory: Path) -> None:
 
 
 def read_json_file(path: Path) -> tuple[Any, str | None]:
-    """``(data, None)`` for a file that is UTF-8 JSON, else ``(None, why)`` (missing files: ``(None, "missing")``)."""
+    """``(data, None)`` for a file that is UTF-8 JSON, else ``(None, why)`` (missing files: ``(None, "missing")``).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+
+    Returns
+    -------
+    tuple
+    """
     try:
         raw = path.read_bytes()
     except FileNotFoundError:
@@ -138,7 +174,21 @@ def read_json_file(path: Path) -> tuple[Any, str | None]:
 
 
 def check_fields(data: Any, required: dict[str, tuple[type, ...]], optional: dict[str, tuple[type, ...]]) -> str | None:
-    """Why ``data`` is not an object with these fields of these JSON types, or None if it is."""
+    """Why ``data`` is not an object with these fields of these JSON types, or None if it is.
+
+    Parameters
+    ----------
+    data : object
+        Parsed JSON.
+    required : dict
+        Field name -> allowed types.
+    optional : dict
+        Field name -> allowed types.
+
+    Returns
+    -------
+    str or None
+    """
     if not isinstance(data, dict):
         return f"is {_json_type(data)}, not a JSON object"
     for key, types in required.items():
@@ -170,7 +220,21 @@ def _json_type(value: Any) -> str:
 
 
 def config_hash_error(config: dict[str, Any], engine_version: str, key: str) -> str | None:
-    """Why ``config`` (validated as a RunConfig) with ``engine_version`` does not hash to the run id ``key``."""
+    """Why ``config`` (validated as a RunConfig) with ``engine_version`` does not hash to the run id ``key``.
+
+    Parameters
+    ----------
+    config : dict
+        A run configuration.
+    engine_version : str
+        Version string of the engine (part of every run id).
+    key : str
+        The run id it should hash to.
+
+    Returns
+    -------
+    str or None
+    """
     from ..config import RunConfig
 
     try:
@@ -184,7 +248,19 @@ def config_hash_error(config: dict[str, Any], engine_version: str, key: str) -> 
 
 
 def check_record(data: Any, key: str) -> str | None:
-    """Why ``data`` is not a valid record of the run ``key`` (see the module docstring), or None if it is."""
+    """Why ``data`` is not a valid record of the run ``key`` (see the module docstring), or None if it is.
+
+    Parameters
+    ----------
+    data : object
+        Parsed record.
+    key : str
+        The run id of the record's file.
+
+    Returns
+    -------
+    str or None
+    """
     why = check_fields(data, RECORD_FIELDS, RECORD_OPTIONAL)
     if why is not None:
         return why
@@ -203,6 +279,19 @@ def move_to_quarantine(path: Path, root: Path, reason: str) -> Path | None:
     """Move ``path`` to ``root/quarantine/<name>.<UTC time>-<n>`` with ``<that>.reason.json``; None if it is gone.
 
     Nothing is deleted: the file is renamed (same file system), and the sidecar records where it was and why.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file to move.
+    root : pathlib.Path
+        The campaign folder.
+    reason : str
+        Why, recorded in the sidecar.
+
+    Returns
+    -------
+    pathlib.Path or None
     """
     qdir = root / QUARANTINE
     qdir.mkdir(parents=True, exist_ok=True)
@@ -229,7 +318,17 @@ def move_to_quarantine(path: Path, root: Path, reason: str) -> Path | None:
 
 
 def quarantined(root: str | Path) -> list[dict[str, Any]]:
-    """The files kept aside in ``root/quarantine`` with where they came from and why (oldest first)."""
+    """The files kept aside in ``root/quarantine`` with where they came from and why (oldest first).
+
+    Parameters
+    ----------
+    root : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    list of dict
+    """
     qdir = Path(root) / QUARANTINE
     out = []
     if not qdir.is_dir():
@@ -250,6 +349,13 @@ class RunStore:
     ``quarantine=True`` (what a campaign run uses, holding the folder's lock) moves a record that fails verification
     to ``DIR/quarantine``; otherwise (status, report: read only) such a record is only counted as absent and listed
     in :attr:`invalid`.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder ``DIR``.
+    quarantine : bool, optional
+        Move records that fail verification to ``DIR/quarantine``.
     """
 
     def __init__(self, directory: str | Path, *, quarantine: bool = False):
@@ -267,14 +373,45 @@ class RunStore:
         return self
 
     def path(self, run_id: str) -> Path:
+        """The file of run ``run_id``.
+
+        Parameters
+        ----------
+        run_id : str
+            The run id (hash of the run's configuration and the engine version).
+
+        Returns
+        -------
+        pathlib.Path
+        """
         return self.runs_dir / f"{run_id}.json"
 
     def has(self, run_id: str) -> bool:
-        """Whether a file exists under this run id (verified or not: see :meth:`read`)."""
+        """Whether a file exists under this run id (verified or not: see :meth:`read`).
+
+        Parameters
+        ----------
+        run_id : str
+            The run id (hash of the run's configuration and the engine version).
+
+        Returns
+        -------
+        bool
+        """
         return self.path(run_id).is_file()
 
     def write(self, record: dict[str, Any]) -> Path:
-        """Store one record (atomically). The record must carry ``run_id`` and a ``status`` of done/failed."""
+        """Store one record (atomically). The record must carry ``run_id`` and a ``status`` of done/failed.
+
+        Parameters
+        ----------
+        record : dict
+            The run record (``run_id``, ``status``, ...).
+
+        Returns
+        -------
+        pathlib.Path
+        """
         rid = record.get("run_id")
         if not isinstance(rid, str) or not rid:
             raise InputError(f"run record without a run_id: {record!r:.200}")
@@ -287,7 +424,17 @@ class RunStore:
 
     def check(self, run_id: str) -> tuple[dict[str, Any] | None, str | None]:
         """``(record, None)`` for a verified record, ``(None, None)`` if there is none, ``(None, why)`` if the file
-        there fails verification (:func:`check_record`)."""
+        there fails verification (:func:`check_record`).
+
+        Parameters
+        ----------
+        run_id : str
+            The run id (hash of the run's configuration and the engine version).
+
+        Returns
+        -------
+        tuple
+        """
         p = self.path(run_id)
         data, why = read_json_file(p)
         if why == "missing":
@@ -300,7 +447,17 @@ class RunStore:
 
     def read(self, run_id: str) -> dict[str, Any] | None:
         """The verified record of ``run_id``, or None: a file that fails verification counts as absent (and is moved
-        to quarantine if this store was opened with ``quarantine=True``)."""
+        to quarantine if this store was opened with ``quarantine=True``).
+
+        Parameters
+        ----------
+        run_id : str
+            The run id (hash of the run's configuration and the engine version).
+
+        Returns
+        -------
+        dict or None
+        """
         rec, why = self.check(run_id)
         if why is not None:
             self.invalid[run_id] = why
@@ -321,6 +478,13 @@ class RunStore:
                 yield rec
 
     def remove(self, run_id: str) -> None:
+        """Delete the record of ``run_id`` if there is one.
+
+        Parameters
+        ----------
+        run_id : str
+            The run id (hash of the run's configuration and the engine version).
+        """
         try:
             self.path(run_id).unlink()
         except FileNotFoundError:

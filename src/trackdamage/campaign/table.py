@@ -40,7 +40,21 @@ R_CF_TABLE_COLUMN = "R_cf_1e-5_per_axle"
 
 
 def build_table(plan: list[PlannedRun], store: RunStore, axes: tuple[str, ...]) -> pd.DataFrame:
-    """One row per planned run, in plan order; runs not yet in the store have status ``pending``."""
+    """One row per planned run, in plan order; runs not yet in the store have status ``pending``.
+
+    Parameters
+    ----------
+    plan : list of PlannedRun
+        The campaign's planned runs, in plan order.
+    store : RunStore
+        The campaign's run store.
+    axes : tuple of str
+        The design axes (columns).
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     config_fields = list(axes) + [f for f in RunConfig.model_fields if f not in axes]
     if not any(run.config.defects for run in plan):  # a table without defects has no defects column (as before it)
         config_fields.remove("defects")
@@ -81,7 +95,21 @@ def build_table(plan: list[PlannedRun], store: RunStore, axes: tuple[str, ...]) 
 
 
 def campaign_tables(plan: list[PlannedRun], store: RunStore, cfg) -> tuple[pd.DataFrame, pd.DataFrame]:
-    """``(runs, table)``: one row per planned run, and one row per design point (see the module docstring)."""
+    """``(runs, table)``: one row per planned run, and one row per design point (see the module docstring).
+
+    Parameters
+    ----------
+    plan : list of PlannedRun
+        The campaign's planned runs, in plan order.
+    store : RunStore
+        The campaign's run store.
+    cfg : CampaignConfig
+        The validated campaign configuration.
+
+    Returns
+    -------
+    tuple of pandas.DataFrame
+    """
     runs = build_table(plan, store, cfg.axes)
     if cfg.replicates == 1 and runs["point_id"].equals(runs["run_id"]):
         return runs, runs.drop(columns=["replicate", "point_id"])  # exactly the table of a campaign without replicates
@@ -89,7 +117,17 @@ def campaign_tables(plan: list[PlannedRun], store: RunStore, cfg) -> tuple[pd.Da
 
 
 def t_quantile(n: int) -> float:
-    """Two-sided 95 % Student t quantile t_{0.975, n-1} (scipy.stats.t) for a mean of n values; NaN for n < 2."""
+    """Two-sided 95 % Student t quantile t_{0.975, n-1} (scipy.stats.t) for a mean of n values; NaN for n < 2.
+
+    Parameters
+    ----------
+    n : int
+        Number of values.
+
+    Returns
+    -------
+    float
+    """
     from scipy.stats import t
 
     return float(t.ppf(0.5 + CI_LEVEL / 2.0, n - 1)) if n >= 2 else float("nan")
@@ -105,6 +143,17 @@ def aggregate_replicates(runs: pd.DataFrame, cfg) -> pd.DataFrame:
     sqrt(Σ ci_r²) / n, the half-width of the mean of n independent estimates with those half-widths. Status: done when
     every replicate is done, failed when one failed, else pending; ``n_replicates`` counts the done ones, ``run_ids``
     lists all, ``record_wall_s`` is their total. Config columns come from replicate 0 (its seed is base.seed).
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        The per-run table.
+    cfg : CampaignConfig
+        The validated campaign configuration.
+
+    Returns
+    -------
+    pandas.DataFrame
     """
     from ..config import RunConfig
 
@@ -162,7 +211,19 @@ def aggregate_replicates(runs: pd.DataFrame, cfg) -> pd.DataFrame:
 
 
 def write_runs(runs: pd.DataFrame, directory: str | Path) -> Path:
-    """Write ``runs.csv`` (one row per planned run) atomically."""
+    """Write ``runs.csv`` (one row per planned run) atomically.
+
+    Parameters
+    ----------
+    runs : pandas.DataFrame
+        The per-run table.
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     path = Path(directory) / "runs.csv"
     _atomic_write(path, lambda p: runs.to_csv(p, index=False, float_format="%.10g"))
     return path
@@ -189,7 +250,23 @@ def _atomic_write(path: Path, writer) -> None:
 
 def write_table(table: pd.DataFrame, directory: str | Path, *, axes: tuple[str, ...] | None = None, grid: bool = False) -> list[Path]:
     """Write ``table.csv`` (always), ``table.parquet`` (if pyarrow is installed) and, for a full grid over numeric
-    axes, ``table.nc`` (an xarray Dataset over the design axes). Files are written atomically."""
+    axes, ``table.nc`` (an xarray Dataset over the design axes). Files are written atomically.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    directory : str or pathlib.Path
+        The campaign folder.
+    axes : tuple of str, optional
+        The design axes.
+    grid : bool, optional
+        The design is a full grid (also write ``table.nc``).
+
+    Returns
+    -------
+    list of pathlib.Path
+    """
     directory = Path(directory)
     written = []
 
@@ -217,7 +294,17 @@ def write_table(table: pd.DataFrame, directory: str | Path, *, axes: tuple[str, 
 
 
 def read_table(directory: str | Path) -> pd.DataFrame:
-    """The campaign table of ``DIR`` (Parquet if present, else CSV)."""
+    """The campaign table of ``DIR`` (Parquet if present, else CSV).
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     from ..errors import InputError
 
     d = Path(directory)
@@ -232,7 +319,17 @@ def read_table(directory: str | Path) -> pd.DataFrame:
 
 
 def read_dataset(directory: str | Path):
-    """The campaign table of ``DIR`` as an ``xarray.Dataset`` over the design axes (grids only)."""
+    """The campaign table of ``DIR`` as an ``xarray.Dataset`` over the design axes (grids only).
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The campaign folder.
+
+    Returns
+    -------
+    xarray.Dataset
+    """
     from ..errors import InputError
     from .plan import read_plan
 
@@ -257,6 +354,17 @@ def table_to_dataset(table: pd.DataFrame, axes: tuple[str, ...]):
 
     Numeric outputs become data variables over the axes; ``status`` is kept as a string variable. Units are given as
     ``units`` attributes where the column name carries them.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    axes : tuple of str
+        The design axes.
+
+    Returns
+    -------
+    xarray.Dataset or None
     """
     import xarray as xr
 
@@ -313,6 +421,17 @@ def add_indices(table: pd.DataFrame, baseline_run_id: str) -> pd.DataFrame:
     computed (e.g. q_AW with Tgamma = 0 at the baseline, a perfect track) is NaN, and the reason is in
     ``result.attrs["index_reasons"]`` (``{index: reason}``, also the baseline that is not done): the rest of the
     table is unaffected.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    baseline_run_id : str
+        Run id of the baseline run.
+
+    Returns
+    -------
+    pandas.DataFrame
     """
     from ..damage.indices import indices_with_reasons
 
@@ -365,7 +484,22 @@ def _companion(table: pd.DataFrame, col: str, suffix: str) -> np.ndarray | None:
 def index_derivatives(q: str, x: np.ndarray, x0: float) -> tuple[np.ndarray, np.ndarray]:
     """∂q/∂x and ∂q/∂x0 of an index q(x, x0) at the point's mean x and the baseline's mean x0:
     q_TS = (x/x0)^1.21 (Eq. 14): 1.21 (x/x0)^0.21 / x0 and −1.21 q / x0; q_TCF, q_AW = x/x0 (Eqs. 16, 17): 1/x0 and
-    −x/x0²; q_RCF = x (Eq. 18): 1 and 0."""
+    −x/x0²; q_RCF = x (Eq. 18): 1 and 0.
+
+    Parameters
+    ----------
+    q : str
+        Index name (``"q_TS"``, ``"q_TCF"``, ``"q_AW"``, ``"q_RCF"``).
+    x : numpy.ndarray
+        Mean of the index's input at the points (its summary unit).
+    x0 : float
+        Mean at the baseline (same unit).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ∂q/∂x and ∂q/∂x0 (per unit of x).
+    """
     from ..damage.settlement import SETTLEMENT_EXPONENT as a
 
     x = np.asarray(x, dtype=float)
@@ -387,6 +521,17 @@ def add_index_uncertainty(table: pd.DataFrame, baseline_run_id: str) -> pd.DataF
     ``q_*_noise_var`` = (∂q/∂x)² s²/n, the variance of q from the point's OWN replicate mean only (s = ``<x>_sd``,
     n = ``n_replicates``): the noise variance the campaign's surrogates are fitted with. The baseline's error is left
     out there: it is common to every point (it scales the whole surface), not independent noise.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The campaign table, one row per design point (summary keys in their schema units).
+    baseline_run_id : str
+        Run id of the baseline run.
+
+    Returns
+    -------
+    pandas.DataFrame
     """
     out = table.copy()
     bl = out.index[out["run_id"] == baseline_run_id]
@@ -421,6 +566,17 @@ def r_cf_to_table_factor() -> float:
 
 
 def is_finite_number(x: Any) -> bool:
+    """Whether ``x`` converts to a finite float.
+
+    Parameters
+    ----------
+    x : object
+        Any value.
+
+    Returns
+    -------
+    bool
+    """
     try:
         return math.isfinite(float(x))
     except (TypeError, ValueError):
