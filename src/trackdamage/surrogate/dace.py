@@ -82,11 +82,6 @@ def regpoly0(S: np.ndarray) -> np.ndarray:
     ----------
     S : numpy.ndarray
         (m, n) sites, normalised inputs [1].
-
-    Returns
-    -------
-    numpy.ndarray
-        F (m, 1).
     """
     S = np.atleast_2d(S)
     return np.ones((S.shape[0], 1))
@@ -99,11 +94,6 @@ def regpoly1(S: np.ndarray) -> np.ndarray:
     ----------
     S : numpy.ndarray
         (m, n) sites, normalised inputs [1].
-
-    Returns
-    -------
-    numpy.ndarray
-        F (m, n + 1).
     """
     S = np.atleast_2d(S)
     return np.hstack([np.ones((S.shape[0], 1)), S])
@@ -116,11 +106,6 @@ def regpoly2(S: np.ndarray) -> np.ndarray:
     ----------
     S : numpy.ndarray
         (m, n) sites, normalised inputs [1].
-
-    Returns
-    -------
-    numpy.ndarray
-        F (m, (n + 1)(n + 2)/2).
     """
     S = np.atleast_2d(S)
     m, n = S.shape
@@ -146,10 +131,6 @@ def n_regression_terms(name: str, n_features: int) -> int:
         ``"constant"``, ``"linear"`` or ``"quadratic"``.
     n_features : int
         Number of inputs.
-
-    Returns
-    -------
-    int
     """
     if name == "constant":
         return 1
@@ -174,11 +155,6 @@ def corrgauss(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
         (n,) correlation parameters θ_j, for normalised inputs [1].
     d : numpy.ndarray
         (k, n) differences between normalised sites [1].
-
-    Returns
-    -------
-    numpy.ndarray
-        (k,) correlations [1].
     """
     theta = _theta_row(theta, d.shape[1])
     return np.exp(-np.sum(theta * d**2, axis=1))
@@ -193,11 +169,6 @@ def correxp(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
         (n,) correlation parameters θ_j, for normalised inputs [1].
     d : numpy.ndarray
         (k, n) differences between normalised sites [1].
-
-    Returns
-    -------
-    numpy.ndarray
-        (k,) correlations [1].
     """
     theta = _theta_row(theta, d.shape[1])
     return np.exp(-np.sum(theta * np.abs(d), axis=1))
@@ -215,11 +186,6 @@ def corrmatern32(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
         (n,) correlation parameters θ_j, for normalised inputs [1].
     d : numpy.ndarray
         (k, n) differences between normalised sites [1].
-
-    Returns
-    -------
-    numpy.ndarray
-        (k,) correlations [1].
     """
     theta = _theta_row(theta, d.shape[1])
     h = np.sqrt(3.0 * np.sum(theta * d**2, axis=1))
@@ -238,11 +204,6 @@ def corrmatern52(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
         (n,) correlation parameters θ_j, for normalised inputs [1].
     d : numpy.ndarray
         (k, n) differences between normalised sites [1].
-
-    Returns
-    -------
-    numpy.ndarray
-        (k,) correlations [1].
     """
     theta = _theta_row(theta, d.shape[1])
     h2 = 5.0 * np.sum(theta * d**2, axis=1)
@@ -334,11 +295,6 @@ def normalise(S: np.ndarray, Y: np.ndarray):
         (m, n) design sites, in the inputs' units.
     Y : numpy.ndarray
         (m, q) responses, in the responses' units.
-
-    Returns
-    -------
-    tuple
-        Normalised S and Y [1] and the means and standard deviations (original units).
     """
     mS, sS = S.mean(axis=0), S.std(axis=0, ddof=1)
     mY, sY = Y.mean(axis=0), Y.std(axis=0, ddof=1)
@@ -354,11 +310,6 @@ def pair_differences(S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     ----------
     S : numpy.ndarray
         (m, n) sites, normalised inputs [1].
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        Differences [1] and index pairs.
     """
     m = S.shape[0]
     ii, jj = np.triu_indices(m, k=1)
@@ -374,11 +325,6 @@ def objfunc(theta: np.ndarray, par: _Par) -> tuple[float, DaceFit | None]:
         Correlation parameters θ [1].
     par : _Par
         The fit's fixed data (normalised sites and responses, regression matrix).
-
-    Returns
-    -------
-    tuple
-        ψ(θ) [1] and the fit, or (inf, None).
     """
     m = par.F.shape[0]
     r = par.corr(np.asarray(theta, dtype=float), par.D)
@@ -458,10 +404,6 @@ def dacefit(
         Start (or fixed value) of θ, for normalised inputs [1].
     lob, upb : float or array_like, optional
         Bounds of θ [1].
-
-    Returns
-    -------
-    DaceModel
     """
     regr_f = _get(REGRESSIONS, regr, "regression")
     corr_f = _get(CORRELATIONS, corr, "correlation")
@@ -542,11 +484,6 @@ def boxmin(t0, lo, up, par: _Par):
         Bounds of θ [1].
     par : _Par
         The fit's fixed data.
-
-    Returns
-    -------
-    tuple
-        θ, ψ, fit and the search history.
     """
     t, f, fit, it = _start(np.asarray(t0, float), np.asarray(lo, float), np.asarray(up, float), par)
     if np.isfinite(f):
@@ -673,11 +610,6 @@ def predictor(x, model: DaceModel) -> tuple[np.ndarray, np.ndarray]:
         (k, n) prediction sites, in the inputs' units.
     model : DaceModel
         The fitted model.
-
-    Returns
-    -------
-    tuple of numpy.ndarray
-        Predictions (responses' units) and MSE (squared units).
     """
     x = np.atleast_2d(np.asarray(x, dtype=float))
     sx = (x - model.Ssc[0]) / model.Ssc[1]
