@@ -33,7 +33,15 @@ def _register() -> None:
 
 
 def error_exit(message: str, code: int = 2) -> None:
-    """Print ``error: message`` on stderr and exit with ``code`` (no traceback)."""
+    """Print ``error: message`` on stderr and exit with ``code`` (no traceback).
+
+    Parameters
+    ----------
+    message : str
+        One-line error message.
+    code : int, optional
+        Exit code.
+    """
     typer.echo(f"error: {message}", err=True)
     raise typer.Exit(code)
 

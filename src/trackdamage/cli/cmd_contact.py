@@ -14,7 +14,18 @@ from . import app
 
 
 def parse_inclination(text: str) -> float:
-    """'1:40' -> 0.025; '0.025' -> 0.025; '0' -> 0.0."""
+    """'1:40' -> 0.025; '0.025' -> 0.025; '0' -> 0.0.
+
+    Parameters
+    ----------
+    text : str
+        Inclination as ``"1:n"`` or a slope.
+
+    Returns
+    -------
+    float
+        Slope [1].
+    """
     t = str(text).strip()
     try:
         if ":" in t:

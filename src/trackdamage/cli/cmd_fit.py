@@ -82,6 +82,18 @@ def noise_variance_column(frame, column: str) -> np.ndarray:
     ``<key>_ci95`` is the half-width h of a 95 % Student-t interval of a mean of n = ``n_replicates`` runs, so the
     variance of the mean is (h / t_{0.975, n-1})²; ``<key>_sd`` is the replicate standard deviation s, variance of the
     mean s²/n; any other column is taken as the variance itself (units of y squared).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The CSV table.
+    column : str
+        A ``<key>_ci95`` or ``<key>_sd`` column (the response's unit).
+
+    Returns
+    -------
+    numpy.ndarray
+        Noise variance per row (the response's unit squared).
     """
     from ..campaign.table import t_quantile
     from ..errors import InputError

@@ -28,7 +28,23 @@ MAX_POINTS = 2e7
 
 
 def irregularity_report(level: str, length_m: float, n_seeds: int, speed_kmh: float) -> dict:
-    """The report of the command as a dict (SI inputs except ``speed_kmh``; SDs in mm at this edge)."""
+    """The report of the command as a dict (SI inputs except ``speed_kmh``; SDs in mm at this edge).
+
+    Parameters
+    ----------
+    level : str
+        ERRI B176 disturbance level, ``"low"`` or ``"high"``.
+    length_m : float
+        Track length [m].
+    n_seeds : int
+        Number of random realisations.
+    speed_kmh : float
+        Line speed for the quality class [km/h].
+
+    Returns
+    -------
+    dict
+    """
     import numpy as np
 
     from ..excitation import make_irregularity
