@@ -256,7 +256,7 @@ def running_equilibrium(model, q0: np.ndarray, v0: np.ndarray, creep: int = 2, t
     v0 : numpy.ndarray
         Initial velocities [m/s or rad/s].
     creep : int, optional
-        Creep law of the kernel (its ``CREEP`` slot value).
+        Creep law of the kernel (its ``CREEP_ON`` slot: 0 none, 1 FASTSIM, 2 Kalker linear).
     tol : float, optional
         Convergence tolerance on the Newton step [m or rad, m/s or rad/s].
     max_iter : int, optional
