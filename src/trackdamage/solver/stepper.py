@@ -38,6 +38,28 @@ PURE = bool(globals().get("__TRACKDAMAGE_PURE_PYTHON__", False))
 jit, _fastsim, _common = kernel_toolkit(PURE, __file__)
 rk4_update = _common.rk4_update
 
+#: the model arrays every compiled function takes after (q, v, t), in this order (Model.kernel_args), described once
+MODEL_ARRAYS = (
+    ("P", "(NP,) float slots of the variant, SI units (trackdamage.solver.slots)"),
+    ("IP", "(NI,) int slots of the variant"),
+    ("minv", "(ndof,) inverse generalised masses [1/kg or 1/(kg m^2)]"),
+    ("fext", "(ndof,) constant generalised forces (gravity, drive torques) [N or N m]"),
+    ("el_idx", "(nel, ncoef) int coordinate indices of each force element; a negative index ends its list"),
+    ("el_coef", "(nel, ncoef) coefficients of the element measure d = coef . q (1, or a lever arm in m)"),
+    ("el_k", "(nel,) element stiffnesses [N/m or N m/rad]"),
+    ("el_c", "(nel,) element dampings [N s/m or N m s/rad]"),
+    ("el_ref", "(nel,) reference measure of the bump stops [m or rad]"),
+    ("el_clr", "(nel,) bump-stop clearances around the reference [m or rad]"),
+    ("el_kb", "(nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for none"),
+    ("WI", "(nw, NWI) int per-wheel slots"),
+    ("WF", "(nw, NWF) float per-wheel slots, SI units"),
+    ("layout", "(rows, n) track layout tables along s: irregularities [m], curvature [1/m], cant [rad]"),
+    ("dtab", "(tables, n) wheel-centre drop tables of the defects [m]"),
+    ("tab", "4-D contact or creep tables of the variant (units per field, trackdamage.contact.tables)"),
+    ("AI", "(rows, k) int per-body table of the variant (the full model: its curving terms)"),
+    ("AF", "(rows, k) float per-body table of the variant"),
+)
+
 STATUS_OK = 0
 STATUS_NAN = 1
 STATUS_PENETRATION = 2
@@ -106,43 +128,9 @@ def run_chunk(rhs, q, v, t0, n_steps, dt, out_every, step0, rec_cols, delta_col,
         Approach beyond which the run stops [m].
     hold_mode : int
         Creep update between RK stages: 0, 1 or 2 (module docstring).
-    P : numpy.ndarray
-        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
-    IP : numpy.ndarray
-        Int slots of the variant.
-    minv : numpy.ndarray
-        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
-    fext : numpy.ndarray
-        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
-    el_idx : numpy.ndarray
-        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
-    el_coef : numpy.ndarray
-        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
-        rotation).
-    el_k : numpy.ndarray
-        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
-    el_c : numpy.ndarray
-        (nel,) element dampings [N s/m, or N m s/rad].
-    el_ref : numpy.ndarray
-        (nel,) reference measure of the bump stops [m or rad].
-    el_clr : numpy.ndarray
-        (nel,) bump-stop clearances around the reference [m or rad].
-    el_kb : numpy.ndarray
-        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
-    WI : numpy.ndarray
-        (nw, NWI) int64 per-wheel slots.
-    WF : numpy.ndarray
-        (nw, NWF) float per-wheel slots (SI units).
-    layout : numpy.ndarray
-        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
-    dtab : numpy.ndarray
-        Wheel-centre drop tables of the defects [m].
-    tab : numpy.ndarray
-        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
-    AI : numpy.ndarray
-        Auxiliary int64 per-body table of the variant.
-    AF : numpy.ndarray
-        Auxiliary float per-body table of the variant.
+    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+        The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
+        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
     hold : numpy.ndarray
         Creep forces held between RK stages [N, N m].
     out_q : numpy.ndarray
@@ -229,43 +217,9 @@ def evaluate(rhs, q, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_
         The variant's compiled right-hand side (signature :data:`RHS_SIGNATURE`).
     q : numpy.ndarray
         Generalised coordinates (ndof,) [m or rad].
-    P : numpy.ndarray
-        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
-    IP : numpy.ndarray
-        Int slots of the variant.
-    minv : numpy.ndarray
-        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
-    fext : numpy.ndarray
-        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
-    el_idx : numpy.ndarray
-        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
-    el_coef : numpy.ndarray
-        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
-        rotation).
-    el_k : numpy.ndarray
-        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
-    el_c : numpy.ndarray
-        (nel,) element dampings [N s/m, or N m s/rad].
-    el_ref : numpy.ndarray
-        (nel,) reference measure of the bump stops [m or rad].
-    el_clr : numpy.ndarray
-        (nel,) bump-stop clearances around the reference [m or rad].
-    el_kb : numpy.ndarray
-        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
-    WI : numpy.ndarray
-        (nw, NWI) int64 per-wheel slots.
-    WF : numpy.ndarray
-        (nw, NWF) float per-wheel slots (SI units).
-    layout : numpy.ndarray
-        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
-    dtab : numpy.ndarray
-        Wheel-centre drop tables of the defects [m].
-    tab : numpy.ndarray
-        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
-    AI : numpy.ndarray
-        Auxiliary int64 per-body table of the variant.
-    AF : numpy.ndarray
-        Auxiliary float per-body table of the variant.
+    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+        The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
+        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
     hold : numpy.ndarray
         Creep forces held between RK stages [N, N m].
     out : numpy.ndarray
@@ -297,43 +251,9 @@ def static_jacobian(rhs, q, h, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, e
         Generalised coordinates (ndof,) [m or rad].
     h : float
         Finite-difference step [m or rad].
-    P : numpy.ndarray
-        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
-    IP : numpy.ndarray
-        Int slots of the variant.
-    minv : numpy.ndarray
-        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
-    fext : numpy.ndarray
-        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
-    el_idx : numpy.ndarray
-        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
-    el_coef : numpy.ndarray
-        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
-        rotation).
-    el_k : numpy.ndarray
-        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
-    el_c : numpy.ndarray
-        (nel,) element dampings [N s/m, or N m s/rad].
-    el_ref : numpy.ndarray
-        (nel,) reference measure of the bump stops [m or rad].
-    el_clr : numpy.ndarray
-        (nel,) bump-stop clearances around the reference [m or rad].
-    el_kb : numpy.ndarray
-        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
-    WI : numpy.ndarray
-        (nw, NWI) int64 per-wheel slots.
-    WF : numpy.ndarray
-        (nw, NWF) float per-wheel slots (SI units).
-    layout : numpy.ndarray
-        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
-    dtab : numpy.ndarray
-        Wheel-centre drop tables of the defects [m].
-    tab : numpy.ndarray
-        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
-    AI : numpy.ndarray
-        Auxiliary int64 per-body table of the variant.
-    AF : numpy.ndarray
-        Auxiliary float per-body table of the variant.
+    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+        The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
+        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
     hold : numpy.ndarray
         Creep forces held between RK stages [N, N m].
     J : numpy.ndarray
@@ -368,4 +288,4 @@ def static_jacobian(rhs, q, h, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, e
 
 
 __all__ = ["RHS_SIGNATURE", "STATUS_NAN", "STATUS_OK", "STATUS_PENETRATION", "STATUS_RANGE", "evaluate",
-           "run_chunk", "static_jacobian"]
+           "run_chunk", "static_jacobian", "MODEL_ARRAYS"]

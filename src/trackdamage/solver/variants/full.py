@@ -238,33 +238,9 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         Generalised velocities (ndof,) [m/s or rad/s].
     t : float
         Time [s].
-    P : numpy.ndarray
-        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
-    IP : numpy.ndarray
-        Int slots of the variant.
-    minv : numpy.ndarray
-        (ndof,) inverse generalised masses [1/kg or 1/(kg m²)].
-    fext : numpy.ndarray
-        (ndof,) constant generalised forces (gravity, drive torques) [N or N m].
-    el_idx : numpy.ndarray
-        (nel, ncoef) int64 coordinate indices of each force element; a negative index ends its list.
-    el_coef : numpy.ndarray
-        (nel, ncoef) coefficients of the element measure d = coef . q (1 for a translation, a lever arm in m for a
-        rotation).
-    el_k : numpy.ndarray
-        (nel,) element stiffnesses [N/m, or N m/rad for a rotational element].
-    el_c : numpy.ndarray
-        (nel,) element dampings [N s/m, or N m s/rad].
-    el_ref : numpy.ndarray
-        (nel,) reference measure of the bump stops [m or rad].
-    el_clr : numpy.ndarray
-        (nel,) bump-stop clearances around the reference [m or rad].
-    el_kb : numpy.ndarray
-        (nel,) bump-stop stiffnesses [N/m or N m/rad]; 0 for no bump stop.
-    WI : numpy.ndarray
-        (nw, NWI) int64 per-wheel slots.
-    WF : numpy.ndarray
-        (nw, NWF) float per-wheel slots (SI units).
+    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+        The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
+        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
     irr : numpy.ndarray
         Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
     dtab : numpy.ndarray
