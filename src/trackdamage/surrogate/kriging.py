@@ -57,33 +57,34 @@ surface f(x)ᵀβ + Z(x) (σ²[1 + uᵀ(FᵀΣ̃⁻¹F)⁻¹u − rᵀΣ̃⁻¹r
 
 from __future__ import annotations
 
-import json
 import math
 from collections.abc import Sequence
-from pathlib import Path
 
 import numpy as np
 from scipy.linalg import solve_triangular
 
 from ..errors import InputError
-from . import dace
+from . import dace, persistence
+from ._inputs import _as_matrix, _as_vector, _check_duplicates, _check_finite, _check_noise_variance, _number_array
+from .likelihood import (
+    MAX_CONDITION,
+    _log_likelihood,
+    _ml_search,
+    _ml_search_noisy,
+    _noisy_log_likelihood,
+    dace_nugget,
+    noisy_objective,
+)
+from .persistence import READABLE_SCHEMA_VERSIONS, SCHEMA, SCHEMA_VERSION
 
-SCHEMA = "trackdamage.kriging"
-SCHEMA_VERSION = 2  # 2: noise (noise, noise_bounds params; noise_level, noise_variance_given, sigma2_normalised)
-READABLE_SCHEMA_VERSIONS = (1, 2)  # version 1 files (no noise) still load
+__all__ = ["Kriging", "theta_from_length_scale", "dace_nugget", "noisy_objective", "MAX_CONDITION", "NOISE_MODES",
+           "SCHEMA", "SCHEMA_VERSION", "READABLE_SCHEMA_VERSIONS"]
 
 _DACE_THETA0 = 10.0
 _DACE_BOUNDS = (0.1, 20.0)
 _ML_BOUNDS = (1e-2, 1e2)
-MAX_CONDITION = 1e12  # ml mode: refuse theta with a larger condition number of R + nugget*I
 NOISE_MODES = (None, "homoscedastic")
 _NOISE_BOUNDS = (1e-10, 10.0)  # lambda = noise variance / process variance (normalised units)
-_SIGMA2_BOUNDS = (1e-8, 1e4)  # process variance in normalised output units, when it is not concentrated out
-
-
-def dace_nugget(n: int) -> float:
-    """DACE's regularisation μ = (10 + n)·eps added to the diagonal of R (Lophaven et al. 2002, ``objfunc``)."""
-    return (10.0 + n) * dace.EPS
 
 
 class Kriging:
@@ -199,13 +200,7 @@ class Kriging:
         _check_finite(y[:, None], "y")
         tau2 = None
         if noise_variance is not None:
-            tau2 = _as_vector(noise_variance, "noise_variance")
-            if tau2.shape[0] != n:
-                raise InputError(f"noise_variance has {tau2.shape[0]} values for {n} training points")
-            _check_finite(tau2[:, None], "noise_variance")
-            bad = np.flatnonzero(tau2 < 0)
-            if bad.size:
-                raise InputError(f"noise_variance[{bad[0]}] = {tau2[bad[0]]!r} is negative (a variance is >= 0)")
+            tau2 = _check_noise_variance(noise_variance, n)
             if self.mode == "dace":
                 raise InputError("noise_variance needs mode='ml': the DACE toolbox has no noise model")
         noisy = self.noise is not None or tau2 is not None
@@ -225,20 +220,12 @@ class Kriging:
             )
         if n < 2:
             raise InputError("at least 2 training points are needed")
-        yt = np.log(y) if self.log_response else y
-
-        Sn, Yn, Ssc, Ysc = dace.normalise(X, yt[:, None])
-        D, ij = dace.pair_differences(Sn)
-        F = dace.REGRESSIONS[self.regression](Sn)
         nugget = dace_nugget(n) if self.nugget is None else float(self.nugget)
-        par = dace._Par(corr=dace.CORRELATIONS[self.correlation], regr=dace.REGRESSIONS[self.regression],
-                        y=Yn, F=F, D=D, ij=ij, mu=nugget, max_cond=None if self.mode == "dace" else MAX_CONDITION)
+        Sn, Yn, Ssc, Ysc, par = self._problem(X, y, nugget, max_cond=None if self.mode == "dace" else MAX_CONDITION)
         lob, upb = self._bounds(m)
         t0 = self._theta0(m, lob, upb)
 
-        tau2n = None
-        if tau2 is not None:
-            tau2n = (tau2 / y**2 if self.log_response else tau2) / Ysc[1, 0] ** 2
+        tau2n = None if tau2 is None else self._tau2_normalised(tau2, y, Ysc[1, 0])
         lam, s2n = 0.0, None
         if not noisy and self.mode == "dace":
             theta, psi, fit, _ = dace.boxmin(t0, lob, upb, par)
@@ -255,11 +242,36 @@ class Kriging:
                 f"tried in [{lob.min():g}, {upb.max():g}]; raise the lower theta bound or give a larger nugget"
             )
 
+        loglik = _log_likelihood(psi, n) if not noisy else _noisy_log_likelihood(psi, n)
+        self._set_fitted(X, y, names, theta, fit, nugget, loglik, lam, tau2, tau2n, s2n, Sn, Yn, Ssc, Ysc)
+        return self
+
+    def _problem(self, X, y, nugget, max_cond):
+        """Normalised training data (DACE ``dacefit``) and the likelihood problem at nugget μ.
+
+        Returns (Sn, Yn, Ssc, Ysc, par): normalised X and y (of log y with ``log_response``), their (2, ·) mean/std
+        rows and the :class:`dace._Par` that :func:`dace.objfunc` evaluates; ``max_cond`` as in ``_Par``.
+        """
+        yt = np.log(y) if self.log_response else y
+        Sn, Yn, Ssc, Ysc = dace.normalise(X, yt[:, None])
+        D, ij = dace.pair_differences(Sn)
+        F = dace.REGRESSIONS[self.regression](Sn)
+        par = dace._Par(corr=dace.CORRELATIONS[self.correlation], regr=dace.REGRESSIONS[self.regression],
+                        y=Yn, F=F, D=D, ij=ij, mu=nugget, max_cond=max_cond)
+        return Sn, Yn, Ssc, Ysc, par
+
+    def _tau2_normalised(self, tau2, y, y_std) -> np.ndarray:
+        """Given noise variances τ² (units of y²) in normalised output units; of log y (τ²/y², delta method)."""
+        return (tau2 / y**2 if self.log_response else tau2) / y_std**2
+
+    def _set_fitted(self, X, y, names, theta, fit, nugget, loglik, lam, tau2, tau2n, s2n, Sn, Yn, Ssc, Ysc) -> None:
+        """Every fitted attribute from a fit at θ (by :meth:`fit`, or re-run at a stored θ by :meth:`from_dict`)."""
+        n, m = X.shape
         self.theta_ = np.asarray(theta, dtype=float).copy()
         self.beta_ = fit.beta[:, 0].copy()
         sigma2_n = float(fit.sigma2[0]) if s2n is None else s2n
         self.sigma2_ = float(sigma2_n * Ysc[1, 0] ** 2)
-        self.log_likelihood_ = _log_likelihood(psi, n) if not noisy else float(-0.5 * n * (psi + 1.0))
+        self.log_likelihood_ = loglik
         R = fit.C @ fit.C.T
         self.condition_number_ = float(np.linalg.cond(R))
         self.nugget_ = nugget
@@ -275,7 +287,6 @@ class Kriging:
         self.y_train_ = y.copy()
         self.bounds_ = np.vstack([X.min(axis=0), X.max(axis=0)])
         self._store(Sn, Yn[:, 0], fit, sigma2_n)
-        return self
 
     def _set_noise(self, lam, tau2, tau2n, s2n, sigma2_n, y_std, n) -> None:
         """noise_level_ (λ), noise_variance_ (total per-point noise variance, original units of y or log y), and
@@ -464,326 +475,50 @@ class Kriging:
     # ---------------------------------------------------------------------------------------------------------------
 
     def to_dict(self) -> dict:
-        """Everything needed to predict, as JSON-ready plain types (versioned schema)."""
-        self._check_fitted()
-        d = {
-            "schema": SCHEMA,
-            "schema_version": SCHEMA_VERSION,
-            "params": self.get_params(),
-            "feature_names_in": (
-                [str(c) for c in self.feature_names_in_] if hasattr(self, "feature_names_in_") else None
-            ),
-            "X_train": self.X_train_.tolist(),
-            "y_train": self.y_train_.tolist(),
-            "theta": self.theta_.tolist(),
-            "nugget": self.nugget_,
-            "log_likelihood": self.log_likelihood_,
-            "condition_number": self.condition_number_,
-            "noise_level": self.noise_level_,
-            "noise_variance_given": None if self._noise_given is None else self._noise_given.tolist(),
-            "sigma2_normalised": self._sigma2_free,
-        }
-        p = d["params"]
-        for k in ("theta0", "theta_bounds", "noise_bounds"):
-            if p[k] is not None:
-                p[k] = np.asarray(p[k], dtype=float).tolist()
-        p["n_starts"] = int(p["n_starts"])
-        p["random_state"] = int(p["random_state"])
-        p["log_response"] = bool(p["log_response"])
-        return d
+        """Everything needed to predict, as JSON-ready plain types (versioned schema).
+
+        Returns
+        -------
+        dict
+            The stored model (:func:`trackdamage.surrogate.persistence.kriging_to_dict` lists the fields).
+        """
+        return persistence.kriging_to_dict(self)
 
     @classmethod
     def from_dict(cls, d: dict) -> Kriging:
-        """Rebuild a fitted model from :meth:`to_dict` output; InputError for a wrong schema/version or bad content."""
-        if not isinstance(d, dict):
-            raise InputError("Kriging model: expected a JSON object")
-        if d.get("schema") != SCHEMA:
-            raise InputError(f"not a Kriging model: schema is {d.get('schema')!r}, expected {SCHEMA!r}")
-        if d.get("schema_version") not in READABLE_SCHEMA_VERSIONS:
-            raise InputError(
-                f"unsupported Kriging model schema_version {d.get('schema_version')!r}, expected one of "
-                f"{', '.join(map(str, READABLE_SCHEMA_VERSIONS))}"
-            )
-        try:
-            if not isinstance(d["params"], dict):
-                raise TypeError(f"params must be an object, got {type(d['params']).__name__}")
-            params = dict(d["params"])
-            unknown = set(params) - set(_PARAMS)
-            if unknown:
-                raise InputError(f"Kriging model: unknown parameter(s) {sorted(unknown)}")
-            model = cls(**params)
-            model._check_params()
-            X = np.asarray(d["X_train"], dtype=float)
-            y = np.asarray(d["y_train"], dtype=float)
-            theta = np.asarray(d["theta"], dtype=float)
-            nugget = float(d["nugget"])
-            names = d.get("feature_names_in")
-            lam = float(d.get("noise_level") or 0.0)  # absent in schema version 1: no noise
-            tau2 = d.get("noise_variance_given")
-            tau2 = None if tau2 is None else np.asarray(tau2, dtype=float)
-            s2n = d.get("sigma2_normalised")
-            s2n = None if s2n is None else float(s2n)
-        except InputError:
-            raise
-        except (KeyError, TypeError, ValueError) as exc:
-            raise InputError(f"malformed Kriging model: {type(exc).__name__}: {exc}") from None
-        if X.ndim != 2 or y.ndim != 1 or X.shape[0] != y.shape[0] or theta.shape != (X.shape[1],):
-            raise InputError("malformed Kriging model: X_train, y_train and theta have inconsistent shapes")
-        if X.shape[0] < 2 or X.shape[1] < 1:
-            raise InputError(f"malformed Kriging model: X_train has shape {X.shape}, need at least 2 points")
-        if not (np.all(np.isfinite(X)) and np.all(np.isfinite(y)) and np.all(np.isfinite(theta))):
-            raise InputError("malformed Kriging model: non-finite numbers in X_train, y_train or theta")
-        # the normalisation squares deviations: beyond ~1e150 they overflow to inf (e.g. +-1e308 in a forged file)
-        big = max(float(np.max(np.abs(X))), float(np.max(np.abs(y))), float(np.max(theta)))
-        if big > _MAX_STORED_MAGNITUDE:
-            raise InputError(f"malformed Kriging model: a value of magnitude {big:.3g} in X_train, y_train or theta "
-                             f"(at most {_MAX_STORED_MAGNITUDE:.0e} can be normalised)")
-        if names is not None and (not isinstance(names, list) or not all(isinstance(v, str) for v in names)):
-            raise InputError(f"malformed Kriging model: feature_names_in must be a list of strings, got {names!r}"[:200])
-        if not isinstance(d.get("noise_level") or 0.0, (int, float)) or isinstance(d.get("noise_level"), bool):
-            raise InputError("malformed Kriging model: noise_level must be a number")
-        if np.any(theta <= 0) or not math.isfinite(nugget) or nugget < 0:
-            raise InputError("malformed Kriging model: theta must be > 0 and nugget >= 0")
-        if model.log_response and np.any(y <= 0):
-            raise InputError("malformed Kriging model: log_response model with y_train <= 0")
-        if not math.isfinite(lam) or lam < 0:
-            raise InputError("malformed Kriging model: noise_level must be finite and >= 0")
-        if tau2 is not None and (tau2.shape != y.shape or not np.all(np.isfinite(tau2)) or np.any(tau2 < 0)
-                                 or s2n is None or not math.isfinite(s2n) or s2n <= 0):
-            raise InputError("malformed Kriging model: noise_variance_given needs one variance >= 0 per point "
-                             "and sigma2_normalised > 0")
-        yt = np.log(y) if model.log_response else y
-        Sn, Yn, Ssc, Ysc = dace.normalise(X, yt[:, None])
-        D, ij = dace.pair_differences(Sn)
-        F = dace.REGRESSIONS[model.regression](Sn)
-        par = dace._Par(corr=dace.CORRELATIONS[model.correlation], regr=dace.REGRESSIONS[model.regression],
-                        y=Yn, F=F, D=D, ij=ij, mu=nugget)
-        n = X.shape[0]
-        tau2n = None
-        if tau2 is not None:
-            tau2n = (tau2 / y**2 if model.log_response else tau2) / Ysc[1, 0] ** 2
-        if lam == 0.0 and tau2 is None:
-            psi, fit = dace.objfunc(theta, par)
-            loglik = _log_likelihood(psi, n) if fit is not None else None
-        else:
-            f, fit = noisy_objective(theta, lam, s2n, par, tau2n)
-            loglik = float(-0.5 * n * (f + 1.0))
-        if fit is None:
-            raise InputError("malformed Kriging model: R is not positive definite at the stored theta")
-        sigma2_n = float(fit.sigma2[0]) if s2n is None else s2n
-        model.theta_ = theta
-        model.beta_ = fit.beta[:, 0].copy()
-        model.sigma2_ = float(sigma2_n * Ysc[1, 0] ** 2)
-        model.log_likelihood_ = loglik
-        model.condition_number_ = float(np.linalg.cond(fit.C @ fit.C.T))
-        model.nugget_ = nugget
-        model._set_noise(lam, tau2, tau2n, s2n, sigma2_n, Ysc[1, 0], n)
-        model.X_mean_, model.X_std_ = Ssc[0].copy(), Ssc[1].copy()
-        model.y_mean_, model.y_std_ = float(Ysc[0, 0]), float(Ysc[1, 0])
-        model.n_features_in_ = X.shape[1]
-        if names is not None:
-            if len(names) != X.shape[1]:
-                raise InputError("malformed Kriging model: feature_names_in has the wrong length")
-            model.feature_names_in_ = np.asarray(names, dtype=object)
-        model.X_train_ = X
-        model.y_train_ = y
-        model.bounds_ = np.vstack([X.min(axis=0), X.max(axis=0)])
-        model._store(Sn, Yn[:, 0], fit, sigma2_n)
-        return model
+        """Rebuild a fitted model from :meth:`to_dict` output; InputError for a wrong schema/version or bad content.
+
+        Parameters
+        ----------
+        d : dict
+            The stored model (schema ``trackdamage.kriging``, version 1 or 2).
+        """
+        return persistence.kriging_from_dict(cls, d)
 
     def save_json(self, path) -> None:
-        """Write the model as JSON (schema ``trackdamage.kriging``, version 2; version 1 files still load) to ``path``."""
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1))
+        """Write the model as JSON (schema ``trackdamage.kriging``, version 2; version 1 files still load) to ``path``.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            File to write (overwritten).
+        """
+        persistence.save_json(self, path)
 
     @classmethod
     def load_json(cls, path) -> Kriging:
-        """Read a model written by :meth:`save_json`; InputError (one line) for a missing, malformed or foreign file."""
-        from ..validation import read_text_file
+        """Read a model written by :meth:`save_json`; InputError (one line) for a missing, malformed or foreign file.
 
-        p = Path(path)
-        text = read_text_file(p, "Kriging model file")
-        try:
-            d = json.loads(text)
-        except json.JSONDecodeError as exc:
-            raise InputError(
-                f"Kriging model file {str(p)!r} is not valid JSON: {exc.msg} at line {exc.lineno}"
-            ) from None
-        except RecursionError:
-            raise InputError(f"Kriging model file {str(p)!r} is not valid JSON: nested too deeply") from None
-        return cls.from_dict(d)
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The JSON file.
+        """
+        return persistence.load_json(cls, path)
 
-
-#: largest magnitude a stored number may have: squares and sums of squares of the normalisation stay finite
-_MAX_STORED_MAGNITUDE = 1e150
 
 _PARAMS = ("regression", "correlation", "mode", "log_response", "theta0", "theta_bounds", "nugget", "n_starts",
            "random_state", "noise", "noise_bounds")
-
-
-# --------------------------------------------------------------------------------------------------------------------
-# helpers
-# --------------------------------------------------------------------------------------------------------------------
-
-
-def _log_likelihood(psi: float, n: int) -> float:
-    """Concentrated log-likelihood −(n/2)(ln ψ + 1) = −½[n ln σ̂² + ln|R| + n] (Eq. 9 at σ̂² of Eq. 11)."""
-    return float(-0.5 * n * (math.log(psi) + 1.0))
-
-
-def _ml_search(par, t0, lob, upb, n_starts: int, seed: int):
-    """Maximise the likelihood (minimise ln ψ) over log θ ∈ [log lob, log upb] by Nelder–Mead from several starts."""
-    big = 1e3  # ln ψ of a refused θ (R not positive definite); real values are O(1)–O(10)
-
-    def obj(lt):
-        psi, _ = dace.objfunc(np.exp(lt), par)
-        return math.log(psi) if np.isfinite(psi) and psi > 0 else big
-
-    best_lt, best_val = _multistart_nelder_mead(obj, np.log(t0), np.log(lob), np.log(upb), n_starts, seed)
-    if best_val >= big:
-        return np.exp(best_lt), np.inf, None
-    theta = np.exp(best_lt)
-    psi, fit = dace.objfunc(theta, par)
-    return theta, psi, fit
-
-
-def _multistart_nelder_mead(obj, z0, llo, lup, n_starts: int, seed: int):
-    """Bounded Nelder–Mead from ``z0`` and ``n_starts − 1`` seeded Latin-hypercube starts in [llo, lup]; best wins."""
-    from scipy.optimize import minimize
-    from scipy.stats import qmc
-
-    m = z0.size
-    starts = [z0]
-    if n_starts > 1:
-        u = qmc.LatinHypercube(d=m, seed=seed).random(n_starts - 1)
-        starts.extend(llo + u * (lup - llo))
-    best_lt, best_val = None, np.inf
-    fixed = llo == lup
-    for s in starts:
-        s = np.clip(s, llo, lup)
-        v0 = obj(s)
-        if v0 < best_val:
-            best_lt, best_val = s, v0
-        if np.all(fixed):
-            continue
-        res = minimize(obj, s, method="Nelder-Mead", bounds=list(zip(llo, lup)),
-                       options={"xatol": 1e-5, "fatol": 1e-10, "maxfev": 300 * m})
-        if res.fun < best_val:
-            best_lt, best_val = np.clip(res.x, llo, lup), float(res.fun)
-    return best_lt, best_val
-
-
-def noisy_objective(theta, lam: float, s2n: float | None, par, tau2n: np.ndarray | None):
-    """−(2/n) ln L − 1 of the noisy model and its fit (normalised units), (inf, None) where Σ is unusable.
-
-    Σ/σ² = R + (μ + λ)I + diag(τ²)/σ² is factorised by :func:`dace.objfunc` (its diagonal term taken per point).
-    Without given noise (``tau2n`` None) σ² is concentrated out and the value is ln ψ of DACE (Lophaven et al. 2002,
-    Section 3). With given noise σ² = ``s2n`` is a parameter: with σ̂² = ρᵀ(Σ/σ²)⁻¹ρ/n and ln|Σ/σ²| = n ln(ψ/σ̂²),
-    −(2/n) ln L − 1 = ln σ² + ln(ψ/σ̂²) + σ̂²/σ² − 1, which equals ln ψ at σ² = σ̂² (Rasmussen & Williams 2006,
-    Eq. 2.30, with the GLS β of the constant/polynomial mean, their Section 2.7).
-    """
-    from dataclasses import replace
-
-    diag = par.mu + lam if tau2n is None else par.mu + lam + tau2n / s2n
-    psi, fit = dace.objfunc(theta, replace(par, mu=diag))
-    if fit is None or not np.isfinite(psi) or psi <= 0:
-        return np.inf, None
-    if tau2n is None:
-        return math.log(psi), fit
-    sig_hat = float(fit.sigma2[0])
-    if sig_hat <= 0:
-        return np.inf, None
-    return math.log(s2n) + math.log(psi / sig_hat) + sig_hat / s2n - 1.0, fit
-
-
-def _ml_search_noisy(par, t0, lob, upb, lam_bounds, tau2n, n_starts: int, seed: int):
-    """Maximise the noisy likelihood over z = [log θ, log λ (homoscedastic), log σ² (given noise)].
-
-    Returns (θ, λ, σ² in normalised units or None when concentrated, −(2/n) ln L − 1, fit)."""
-    m = t0.size
-    llo, lup, z0 = [np.log(lob)], [np.log(upb)], [np.log(t0)]
-    if lam_bounds is not None:
-        lo, hi = np.log(lam_bounds[0]), np.log(lam_bounds[1])
-        llo.append([lo]), lup.append([hi]), z0.append([0.5 * (lo + hi)])
-    if tau2n is not None:
-        lo, hi = np.log(_SIGMA2_BOUNDS[0]), np.log(_SIGMA2_BOUNDS[1])
-        llo.append([lo]), lup.append([hi]), z0.append([0.0])  # σ² = 1: the variance of the normalised y
-    llo, lup, z0 = np.concatenate(llo), np.concatenate(lup), np.concatenate(z0)
-    big = 1e3
-
-    def split(z):
-        theta = np.exp(z[:m])
-        k = m
-        lam = 0.0
-        if lam_bounds is not None:
-            lam, k = float(np.exp(z[k])), k + 1
-        s2n = float(np.exp(z[k])) if tau2n is not None else None
-        return theta, lam, s2n
-
-    def obj(z):
-        f, _ = noisy_objective(*split(z), par, tau2n)
-        return f if np.isfinite(f) else big
-
-    best, val = _multistart_nelder_mead(obj, z0, llo, lup, n_starts, seed)
-    theta, lam, s2n = split(best)
-    if val >= big:
-        return theta, lam, s2n, np.inf, None
-    f, fit = noisy_objective(theta, lam, s2n, par, tau2n)
-    return theta, lam, s2n, f, fit
-
-
-def _number_array(value, name: str) -> np.ndarray:
-    """``value`` as a float array, or InputError naming the parameter (a string, a ragged list, ...)."""
-    try:
-        return np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be a number or a list of numbers, got {value!r}"[:200]) from None
-
-
-def _as_matrix(X, name: str):
-    names = None
-    if hasattr(X, "columns") and hasattr(X, "to_numpy"):
-        names = [str(c) for c in X.columns]
-        X = X.to_numpy()
-    try:
-        A = np.ascontiguousarray(X, dtype=float)  # C order: same sums (mean/std) whatever the source layout
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be numeric") from None
-    if A.ndim == 1:
-        raise InputError(f"{name} must be 2-D (n_samples, n_features), got shape {A.shape}; "
-                         "reshape a single feature with X.reshape(-1, 1)")
-    if A.ndim != 2 or A.shape[0] == 0 or A.shape[1] == 0:
-        raise InputError(f"{name} must be a non-empty 2-D array (n_samples, n_features), got shape {A.shape}")
-    return A, names
-
-
-def _as_vector(y, name: str) -> np.ndarray:
-    if hasattr(y, "to_numpy"):
-        y = y.to_numpy()
-    try:
-        a = np.ascontiguousarray(y, dtype=float)
-    except (TypeError, ValueError):
-        raise InputError(f"{name} must be numeric") from None
-    if a.ndim == 2 and a.shape[1] == 1:
-        a = a[:, 0]
-    if a.ndim != 1:
-        raise InputError(f"{name} must be 1-D (n_samples,), got shape {a.shape}")
-    return a
-
-
-def _check_finite(A: np.ndarray, name: str) -> None:
-    bad = np.argwhere(~np.isfinite(A))
-    if bad.size:
-        i, j = bad[0]
-        where = f"{name}[{i}]" if A.shape[1] == 1 else f"{name}[{i}, {j}]"
-        raise InputError(f"{where} = {A[i, j]!r} is not finite (row {i})")
-
-
-def _check_duplicates(X: np.ndarray) -> None:
-    _, first, inverse, counts = np.unique(X, axis=0, return_index=True, return_inverse=True, return_counts=True)
-    if np.any(counts > 1):
-        k = int(np.flatnonzero(counts > 1)[0])
-        rows = np.flatnonzero(inverse.ravel() == k)
-        raise InputError(f"duplicate training points: rows {rows[0]} and {rows[1]} are both {X[rows[0]].tolist()}")
 
 
 def theta_from_length_scale(length_scale: Sequence[float] | float, correlation: str = "gauss") -> np.ndarray:
