@@ -438,6 +438,20 @@ def _start(t0, lo, up, par):
     return t, f, fit, it
 
 
+def _try(tt, t, f, fit, code: float, it: _It, par):
+    """ψ at the trial point ``tt``, recorded in ``it.perf`` with the step code (DACE's ``perf``: 2 explore, 3 move).
+
+    Returns (θ, ψ, fit, accepted): the trial if it strictly improves ψ, else the current point, and then the
+    record's code is negated as in DACE.
+    """
+    ff, fitt = objfunc(tt, par)
+    it.perf.append(np.concatenate([tt, [ff, code]]))
+    if ff < f:
+        return tt, ff, fitt, True
+    it.perf[-1][-1] = -code
+    return t, f, fit, False
+
+
 def _explore(t, f, fit, it: _It, par):
     for j in it.ne:
         tt = t.copy()
@@ -451,21 +465,11 @@ def _explore(t, f, fit, it: _It, par):
         else:
             atbd = False
             tt[j] = min(it.up[j], t[j] * DD)
-        ff, fitt = objfunc(tt, par)
-        it.perf.append(np.concatenate([tt, [ff, 2.0]]))
-        if ff < f:
-            t, f, fit = tt, ff, fitt
-        else:
-            it.perf[-1][-1] = -2.0
-            if not atbd:  # try decrease
-                tt = tt.copy()
-                tt[j] = max(it.lo[j], t[j] / DD)
-                ff, fitt = objfunc(tt, par)
-                it.perf.append(np.concatenate([tt, [ff, 2.0]]))
-                if ff < f:
-                    t, f, fit = tt, ff, fitt
-                else:
-                    it.perf[-1][-1] = -2.0
+        t, f, fit, ok = _try(tt, t, f, fit, 2.0, it, par)
+        if not ok and not atbd:  # try decrease
+            tt = tt.copy()
+            tt[j] = max(it.lo[j], t[j] / DD)
+            t, f, fit, _ = _try(tt, t, f, fit, 2.0, it, par)
     return t, f, fit
 
 
@@ -479,13 +483,10 @@ def _move(th, t, f, fit, it: _It, par):
     rept = True
     while rept:
         tt = np.minimum(it.up, np.maximum(it.lo, t * v))
-        ff, fitt = objfunc(tt, par)
-        it.perf.append(np.concatenate([tt, [ff, 3.0]]))
-        if ff < f:
-            t, f, fit = tt, ff, fitt
+        t, f, fit, ok = _try(tt, t, f, fit, 3.0, it, par)
+        if ok:
             v = v**2
         else:
-            it.perf[-1][-1] = -3.0
             rept = False
         if np.any((tt == it.lo) | (tt == it.up)):
             rept = False
@@ -498,22 +499,70 @@ def _move(th, t, f, fit, it: _It, par):
 # --------------------------------------------------------------------------------------------------------------------
 
 
-def predictor(x, model: DaceModel) -> tuple[np.ndarray, np.ndarray]:
-    """DACE ``predictor``: predictions ŷ(x) and MSE at the rows of ``x`` (original units), shapes (k, q)."""
-    x = np.atleast_2d(np.asarray(x, dtype=float))
-    sx = (x - model.Ssc[0]) / model.Ssc[1]
-    k, n = sx.shape
-    m = model.S.shape[0]
-    dx = (sx[:, None, :] - model.S[None, :, :]).reshape(k * m, n)
-    r = model.corr(model.theta, dx).reshape(k, m).T  # (m, k)
-    f = model.regr(sx)  # (k, p)
-    sy = f @ model.beta + r.T @ model.gamma
-    y = model.Ysc[0] + model.Ysc[1] * sy
-    rt = _solve_lower(model.C, r)
-    u = model.Ft.T @ rt - f.T
+def predict_normalised(sx, S, theta, corr, regr, beta, gamma, C, Ft, G) -> tuple[np.ndarray, np.ndarray]:
+    """DACE ``predictor`` in normalised units: ŷ = f(x)ᵀβ + r(x)ᵀγ and the MSE / σ², 1 + uᵀ(F̃ᵀF̃)⁻¹u − r̃ᵀr̃.
+
+    Lophaven et al. 2002, Section 2 (the predictor and its mean squared error), with r̃ = C⁻¹r and u = F̃ᵀr̃ − f(x).
+
+    Parameters
+    ----------
+    sx : (k, n) array
+        Prediction sites, normalised inputs ((x − mean)/std of the design sites).
+    S : (m, n) array
+        Normalised design sites.
+    theta : (n,) array
+        Correlation parameters (normalised-input convention).
+    corr, regr : callable
+        Correlation ``corr(theta, d)`` and regression ``regr(S)`` functions (:data:`CORRELATIONS`,
+        :data:`REGRESSIONS`).
+    beta, gamma : array
+        GLS coefficients β ((p,) or (p, q)) and γ = R⁻¹(Y − Fβ) ((m,) or (m, q)), normalised output units.
+    C, Ft, G : array
+        Lower Cholesky factor of R, F̃ = C⁻¹F and the triangular G of F̃ = QG (:class:`DaceFit`).
+
+    Returns
+    -------
+    sy : (k,) or (k, q) array
+        Predictions in normalised output units.
+    mse_n : (k,) array
+        MSE divided by the process variance σ² (dimensionless; may be slightly negative by round-off).
+    """
     from scipy.linalg import solve_triangular
 
-    v = solve_triangular(model.G, u, trans="T", lower=False)  # G'v = u  (DACE: v = G \ u with G stored transposed)
+    k, n = sx.shape
+    m = S.shape[0]
+    dx = (sx[:, None, :] - S[None, :, :]).reshape(k * m, n)
+    r = corr(theta, dx).reshape(k, m).T  # (m, k)
+    f = regr(sx)  # (k, p)
+    sy = f @ beta + r.T @ gamma
+    rt = _solve_lower(C, r)
+    u = Ft.T @ rt - f.T
+    v = solve_triangular(G, u, trans="T", lower=False)  # G'v = u  (DACE: v = G \ u with G stored transposed)
     mse_n = 1.0 + np.sum(v**2, axis=0) - np.sum(rt**2, axis=0)
+    return sy, mse_n
+
+
+def predictor(x, model: DaceModel) -> tuple[np.ndarray, np.ndarray]:
+    """DACE ``predictor``: predictions ŷ(x) and MSE at the rows of ``x`` (original units), shapes (k, q).
+
+    Parameters
+    ----------
+    x : (k, n) array_like
+        Prediction sites in the original input units.
+    model : DaceModel
+        A model from :func:`dacefit`.
+
+    Returns
+    -------
+    y : (k, q) array
+        Predictions in the original output units.
+    mse : (k, q) array
+        Mean squared error of the predictions (original output units squared).
+    """
+    x = np.atleast_2d(np.asarray(x, dtype=float))
+    sx = (x - model.Ssc[0]) / model.Ssc[1]
+    sy, mse_n = predict_normalised(sx, model.S, model.theta, model.corr, model.regr, model.beta, model.gamma,
+                                   model.C, model.Ft, model.G)
+    y = model.Ysc[0] + model.Ysc[1] * sy
     mse = np.outer(mse_n, model.sigma2)
     return y, mse

@@ -381,16 +381,10 @@ class Kriging:
         self._check_fitted()
         X = self._input_matrix(X)
         sx = (X - self.X_mean_) / self.X_std_
-        k, m = sx.shape
-        n = self._S.shape[0]
-        dx = (sx[:, None, :] - self._S[None, :, :]).reshape(k * n, m)
-        r = dace.CORRELATIONS[self.correlation](self.theta_, dx).reshape(k, n).T  # (n, k)
-        f = dace.REGRESSIONS[self.regression](sx)  # (k, p)
-        yn = f @ self.beta_ + r.T @ self._gamma  # Eq. (12)
-        rt = solve_triangular(self._C, r, lower=True)
-        u = self._Ft.T @ rt - f.T
-        v = solve_triangular(self._G, u, trans="T", lower=False)
-        mse_rel = 1.0 + np.sum(v**2, axis=0) - np.sum(rt**2, axis=0)  # universal-Kriging MSE / σ²
+        yn, mse_rel = dace.predict_normalised(  # Eq. (12) and the universal-Kriging MSE / σ²
+            sx, self._S, self.theta_, dace.CORRELATIONS[self.correlation], dace.REGRESSIONS[self.regression],
+            self.beta_, self._gamma, self._C, self._Ft, self._G,
+        )
         return yn, np.maximum(mse_rel, 0.0)
 
     def predict(self, X, return_std: bool = False):
