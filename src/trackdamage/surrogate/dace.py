@@ -61,6 +61,19 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .dace_models import (  # noqa: F401  (re-exported: the models are part of this module's interface)
+    CORRELATIONS,
+    REGRESSIONS,
+    _get,
+    corrgauss,
+    correxp,
+    corrmatern32,
+    corrmatern52,
+    n_regression_terms,
+    regpoly0,
+    regpoly1,
+    regpoly2,
+)
 
 EPS = float(np.finfo(float).eps)
 
@@ -68,117 +81,6 @@ EPS = float(np.finfo(float).eps)
 PAPER_THETA_FINDING = dict(
     regr="constant", corr="gauss", theta0=10.0, lob=0.1, upb=20.0, columns=("speed_kmh", "flat_length_mm")
 )
-
-
-# --------------------------------------------------------------------------------------------------------------------
-# Regression models (DACE regpoly0 / regpoly1 / regpoly2)
-# --------------------------------------------------------------------------------------------------------------------
-
-
-def regpoly0(S: np.ndarray) -> np.ndarray:
-    """Zero-order (constant) regression matrix, DACE ``regpoly0``: F = ones(m, 1)."""
-    S = np.atleast_2d(S)
-    return np.ones((S.shape[0], 1))
-
-
-def regpoly1(S: np.ndarray) -> np.ndarray:
-    """First-order regression matrix, DACE ``regpoly1``: F = [1, x_1, ..., x_n]."""
-    S = np.atleast_2d(S)
-    return np.hstack([np.ones((S.shape[0], 1)), S])
-
-
-def regpoly2(S: np.ndarray) -> np.ndarray:
-    """Second-order regression matrix, DACE ``regpoly2``: [1, x, x_1·x_{1..n}, x_2·x_{2..n}, ..., x_n²]."""
-    S = np.atleast_2d(S)
-    m, n = S.shape
-    cols = [np.ones((m, 1)), S]
-    for k in range(n):
-        cols.append(S[:, k : k + 1] * S[:, k:])
-    return np.hstack(cols)
-
-
-REGRESSIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
-    "constant": regpoly0,
-    "linear": regpoly1,
-    "quadratic": regpoly2,
-}
-
-
-def n_regression_terms(name: str, n_features: int) -> int:
-    """Number of columns of the regression matrix of model ``name`` for ``n_features`` inputs."""
-    if name == "constant":
-        return 1
-    if name == "linear":
-        return 1 + n_features
-    if name == "quadratic":
-        return 1 + n_features + n_features * (n_features + 1) // 2
-    raise InputError(f"unknown regression {name!r}; expected one of {sorted(REGRESSIONS)}")
-
-
-# --------------------------------------------------------------------------------------------------------------------
-# Correlation models, corr(theta, d) with d the (k, n) array of coordinate differences in normalised units
-# --------------------------------------------------------------------------------------------------------------------
-
-
-def corrgauss(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Gaussian correlation, DACE ``corrgauss`` and the paper's Eq. (7): r = exp(−Σ_j θ_j d_j²)."""
-    theta = _theta_row(theta, d.shape[1])
-    return np.exp(-np.sum(theta * d**2, axis=1))
-
-
-def correxp(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Exponential correlation, DACE ``correxp``: r = exp(−Σ_j θ_j |d_j|) (a product of 1-D exponentials)."""
-    theta = _theta_row(theta, d.shape[1])
-    return np.exp(-np.sum(theta * np.abs(d), axis=1))
-
-
-def corrmatern32(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Matérn ν = 3/2 correlation r = (1 + √3 h) exp(−√3 h), h = sqrt(Σ θ_j d_j²).
-
-    Source: Rasmussen & Williams, *Gaussian Processes for Machine Learning*, 2006, Eq. (4.17). Not part of DACE.
-    With this convention θ_j = 1/ℓ_j² for the length scale ℓ_j of scikit-learn's ``Matern(nu=1.5)``.
-    """
-    theta = _theta_row(theta, d.shape[1])
-    h = np.sqrt(3.0 * np.sum(theta * d**2, axis=1))
-    return (1.0 + h) * np.exp(-h)
-
-
-def corrmatern52(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Matérn ν = 5/2 correlation r = (1 + √5 h + 5h²/3) exp(−√5 h), h = sqrt(Σ θ_j d_j²).
-
-    Source: Rasmussen & Williams, *Gaussian Processes for Machine Learning*, 2006, Eq. (4.17). Not part of DACE.
-    θ_j = 1/ℓ_j² for scikit-learn's ``Matern(nu=2.5)``.
-    """
-    theta = _theta_row(theta, d.shape[1])
-    h2 = 5.0 * np.sum(theta * d**2, axis=1)
-    h = np.sqrt(h2)
-    return (1.0 + h + h2 / 3.0) * np.exp(-h)
-
-
-CORRELATIONS: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
-    "gauss": corrgauss,
-    "exp": correxp,
-    "matern32": corrmatern32,
-    "matern52": corrmatern52,
-}
-
-
-def _theta_row(theta: np.ndarray, n: int) -> np.ndarray:
-    theta = np.asarray(theta, dtype=float).ravel()
-    if theta.size == 1:
-        theta = np.repeat(theta, n)
-    if theta.size != n:
-        raise InputError(f"theta has length {theta.size}, expected 1 or {n} (one per input)")
-    return theta[None, :]
-
-
-def _get(table: dict, name, kind: str):
-    if callable(name):
-        return name
-    try:
-        return table[name]
-    except (KeyError, TypeError):
-        raise InputError(f"unknown {kind} {name!r}; expected one of {sorted(table)}") from None
 
 
 # --------------------------------------------------------------------------------------------------------------------
@@ -231,7 +133,22 @@ class _Par:
 
 
 def normalise(S: np.ndarray, Y: np.ndarray):
-    """DACE ``dacefit`` normalisation: (S − mean)/std and (Y − mean)/std per column, std with ddof=1, 0 → 1."""
+    """DACE ``dacefit`` normalisation: (S − mean)/std and (Y − mean)/std per column, std with ddof=1, 0 → 1.
+
+    Parameters
+    ----------
+    S : (m, n) array
+        Design sites, original input units.
+    Y : (m, q) array
+        Responses, original output units.
+
+    Returns
+    -------
+    Sn, Yn : arrays
+        Normalised sites and responses (dimensionless).
+    Ssc, Ysc : (2, n), (2, q) arrays
+        Column means (row 0) and standard deviations (row 1), in the original units.
+    """
     mS, sS = S.mean(axis=0), S.std(axis=0, ddof=1)
     mY, sY = Y.mean(axis=0), Y.std(axis=0, ddof=1)
     sS = np.where(sS == 0.0, 1.0, sS)
@@ -240,14 +157,42 @@ def normalise(S: np.ndarray, Y: np.ndarray):
 
 
 def pair_differences(S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Differences S_k − S_l for all pairs k < l in DACE order (k outer, l inner), and the (k, l) index pairs."""
+    """Differences S_k − S_l for all pairs k < l in DACE order (k outer, l inner), and the (k, l) index pairs.
+
+    Parameters
+    ----------
+    S : (m, n) array
+        Sites (normalised inputs).
+
+    Returns
+    -------
+    D : (m(m−1)/2, n) array
+        Differences S_k − S_l.
+    ij : (m(m−1)/2, 2) int array
+        The index pairs (k, l).
+    """
     m = S.shape[0]
     ii, jj = np.triu_indices(m, k=1)
     return S[ii] - S[jj], np.column_stack([ii, jj])
 
 
 def objfunc(theta: np.ndarray, par: _Par) -> tuple[float, DaceFit | None]:
-    """DACE objective ψ(θ) = Σσ² · |R|^(1/m) and the fit quantities; (+inf, None) where R or F̃ is unusable."""
+    """DACE objective ψ(θ) = Σσ² · |R|^(1/m) and the fit quantities; (+inf, None) where R or F̃ is unusable.
+
+    Parameters
+    ----------
+    theta : (n,) array
+        Correlation parameters θ > 0 (normalised-input convention).
+    par : _Par
+        The normalised problem (sites' differences, responses, regression matrix, nugget μ, optional condition limit).
+
+    Returns
+    -------
+    psi : float
+        ψ(θ) (normalised output units squared); +inf where R is not positive definite or F̃ is rank deficient.
+    fit : DaceFit or None
+        σ², β, γ and the factors C, F̃, G at θ; None where ψ is +inf.
+    """
     m = par.F.shape[0]
     r = par.corr(np.asarray(theta, dtype=float), par.D)
     R = np.diag(np.broadcast_to(1.0 + np.asarray(par.mu, dtype=float), (m,))).copy()
@@ -306,11 +251,28 @@ def dacefit(
 ) -> DaceModel:
     """Fit a DACE Kriging model (toolbox ``dacefit``).
 
-    Parameters follow the toolbox: ``S`` (m, n) design sites, ``Y`` (m,) or (m, q) responses, ``regr`` and ``corr``
-    by name ("constant"/"linear"/"quadratic", "gauss"/"exp"/...) or as callables, ``theta0`` start (or the fixed
-    value when ``lob``/``upb`` are None), bounds ``lob`` <= θ <= ``upb`` for the ``boxmin`` search.
     Raises :class:`InputError` for duplicate design sites, an underdetermined regression, bad θ/bounds, or when the
     whole parameter region is bad (DACE: "Bad parameter region. Try increasing upb").
+
+    Parameters
+    ----------
+    S : (m, n) array_like
+        Design sites, original input units (a 1-D array is one input).
+    Y : (m,) or (m, q) array_like
+        Responses, original output units.
+    regr : str or callable
+        Regression model by name ("constant", "linear", "quadratic") or as ``regr(S)``.
+    corr : str or callable
+        Correlation model by name ("gauss", "exp", "matern32", "matern52") or as ``corr(theta, d)``.
+    theta0 : float or (n,) array_like
+        Starting θ (normalised-input convention), or the fixed θ when ``lob`` and ``upb`` are None.
+    lob, upb : (n,) array_like, optional
+        Bounds lob <= θ <= upb of the ``boxmin`` search.
+
+    Returns
+    -------
+    DaceModel
+        The fitted model (θ, β, γ, σ² in original output units squared, normalisation, factors, search history).
     """
     regr_f = _get(REGRESSIONS, regr, "regression")
     corr_f = _get(CORRELATIONS, corr, "correlation")
@@ -381,7 +343,28 @@ class _It:
 
 
 def boxmin(t0, lo, up, par: _Par):
-    """Minimise ψ(θ) over lo <= θ <= up by DACE's ``boxmin``; returns (θ, ψ, fit, perf (p+2, nv))."""
+    """Minimise ψ(θ) over lo <= θ <= up by DACE's ``boxmin``; returns (θ, ψ, fit, perf (p+2, nv)).
+
+    Parameters
+    ----------
+    t0 : (n,) array_like
+        Starting θ (normalised-input convention).
+    lo, up : (n,) array_like
+        Bounds on θ (lo == up fixes a coordinate).
+    par : _Par
+        The normalised problem evaluated by :func:`objfunc`.
+
+    Returns
+    -------
+    theta : (n,) array
+        The θ found.
+    psi : float
+        ψ at θ (+inf if the start is unusable).
+    fit : DaceFit or None
+        The fit at θ.
+    perf : (n + 2, nv) array
+        Every θ tried, its ψ and the step code (DACE ``perf.perf``; negative: rejected).
+    """
     t, f, fit, it = _start(np.asarray(t0, float), np.asarray(lo, float), np.asarray(up, float), par)
     if np.isfinite(f):
         p = t.size

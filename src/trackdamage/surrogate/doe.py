@@ -6,8 +6,9 @@ The paper (Ye et al., Section 3.2) samples by the "uniform experimental design s
 A. Sudjianto, *Design and Modeling for Computer Experiments*, Chapman & Hall/CRC, 2006, Section 3.3.3 and 3.5):
 for n runs and generating vector h = (h₁, ..., h_s) with 1 <= h_j < n, gcd(h_j, n) = 1, the lattice
 u_kj = k·h_j mod n (0 read as n), k = 1..n, and the design x_kj = (2u_kj − 1)/(2n). Among the candidate
-generators the one with the smallest centred L2 discrepancy (Hickernell 1998; ``scipy.stats.qmc.discrepancy``
-with ``method="CD"``) is kept. Every column of a GLP design is a permutation of the n levels (2i − 1)/(2n).
+generators the one with the smallest centred L2 discrepancy (F. J. Hickernell, *A generalized discrepancy and
+quadrature error bound*, Math. Comp. 67 (1998) 299–322; ``scipy.stats.qmc.discrepancy`` with ``method="CD"``) is
+kept. Every column of a GLP design is a permutation of the n levels (2i − 1)/(2n).
 """
 
 from __future__ import annotations
@@ -25,7 +26,18 @@ _MAX_EXHAUSTIVE = 4000  # candidate generating vectors tried exhaustively; beyon
 
 
 def full_grid(levels: Mapping[str, Sequence[float]]) -> pd.DataFrame:
-    """Every combination of the given levels (first factor varies slowest), one column per factor."""
+    """Every combination of the given levels (first factor varies slowest), one column per factor.
+
+    Parameters
+    ----------
+    levels : mapping {factor name: sequence of float}
+        The distinct levels of each factor, in its own units (e.g. speeds in km/h, flat lengths in mm).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per combination, one column per factor.
+    """
     if not isinstance(levels, Mapping) or not levels:
         raise InputError("levels must be a non-empty mapping {factor name: sequence of levels}")
     cols = {}
@@ -41,7 +53,22 @@ def full_grid(levels: Mapping[str, Sequence[float]]) -> pd.DataFrame:
 
 
 def latin_hypercube(n: int, bounds: Mapping[str, tuple[float, float]], seed: int = 0) -> pd.DataFrame:
-    """Random Latin hypercube of ``n`` points in the box ``bounds`` (``scipy.stats.qmc.LatinHypercube``, seeded)."""
+    """Random Latin hypercube of ``n`` points in the box ``bounds`` (``scipy.stats.qmc.LatinHypercube``, seeded).
+
+    Parameters
+    ----------
+    n : int
+        Number of points (>= 1).
+    bounds : mapping {factor name: (low, high)}
+        Range of each factor, in its own units (e.g. km/h, mm); low < high.
+    seed : int
+        Seed of the hypercube.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``n`` rows, one column per factor, in the factors' units.
+    """
     from scipy.stats import qmc
 
     n = _count(n)
@@ -51,14 +78,38 @@ def latin_hypercube(n: int, bounds: Mapping[str, tuple[float, float]], seed: int
 
 
 def coprimes(n: int) -> list[int]:
-    """The integers 1 <= h < n with gcd(h, n) = 1 (for n = 1: [1])."""
+    """The integers 1 <= h < n with gcd(h, n) = 1 (for n = 1: [1]).
+
+    Parameters
+    ----------
+    n : int
+        Number of runs of the lattice (>= 1).
+
+    Returns
+    -------
+    list of int
+        The generators h coprime to n.
+    """
     if n == 1:
         return [1]
     return [h for h in range(1, n) if math.gcd(h, n) == 1]
 
 
 def glp_lattice(n: int, h: Sequence[int]) -> np.ndarray:
-    """Good-lattice-point set in [0, 1]^s: x_kj = (2·u_kj − 1)/(2n), u_kj = k·h_j mod n (0 → n), k = 1..n."""
+    """Good-lattice-point set in [0, 1]^s: x_kj = (2·u_kj − 1)/(2n), u_kj = k·h_j mod n (0 → n), k = 1..n.
+
+    Parameters
+    ----------
+    n : int
+        Number of points.
+    h : sequence of int
+        Generating vector (one integer coprime to n per factor).
+
+    Returns
+    -------
+    (n, s) array
+        The points, dimensionless in [0, 1].
+    """
     k = np.arange(1, n + 1)[:, None]
     u = (k * np.asarray(h, dtype=np.int64)[None, :]) % n
     u[u == 0] = n
@@ -66,7 +117,18 @@ def glp_lattice(n: int, h: Sequence[int]) -> np.ndarray:
 
 
 def centred_l2_discrepancy(x: np.ndarray) -> float:
-    """Centred L2 discrepancy CD2 of points in [0, 1]^s (Hickernell 1998) via scipy.stats.qmc.discrepancy."""
+    """Centred L2 discrepancy CD2 of points in [0, 1]^s (Hickernell 1998) via scipy.stats.qmc.discrepancy.
+
+    Parameters
+    ----------
+    x : (n, s) array
+        Points in the unit cube [0, 1]^s.
+
+    Returns
+    -------
+    float
+        CD2 (dimensionless; smaller is more uniform).
+    """
     from scipy.stats import qmc
 
     return float(qmc.discrepancy(np.asarray(x, dtype=float), method="CD"))
@@ -79,6 +141,22 @@ def uniform_design_unit(n: int, s: int, seed: int = 0) -> tuple[np.ndarray, tupl
     Korobov power generators h = (1, a, a², ..., a^(s−1)) mod n for every a coprime to n (Fang et al. 2006,
     Section 3.3.3). ``seed`` only breaks the remaining case where s exceeds the number of coprimes (then columns
     repeat generators at random and the design is not a U-type design in every column pair).
+
+    Parameters
+    ----------
+    n : int
+        Number of runs (>= 1).
+    s : int
+        Number of factors (>= 1).
+    seed : int
+        Seed used only when s exceeds the number of integers coprime to n.
+
+    Returns
+    -------
+    points : (n, s) array
+        The design in [0, 1]^s (dimensionless).
+    h : tuple of int
+        Its generating vector.
     """
     n = _count(n)
     if s < 1:
@@ -111,6 +189,20 @@ def uniform_design(n: int, bounds: Mapping[str, tuple[float, float]], seed: int 
     """Uniform design of ``n`` runs (GLP, minimum centred L2 discrepancy) scaled to ``bounds``.
 
     Each column takes the n levels low + (2i − 1)/(2n)·(high − low), i = 1..n, once each.
+
+    Parameters
+    ----------
+    n : int
+        Number of runs (>= 1).
+    bounds : mapping {factor name: (low, high)}
+        Range of each factor, in its own units (e.g. km/h, mm); low < high.
+    seed : int
+        Passed to :func:`uniform_design_unit`.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``n`` rows, one column per factor, in the factors' units.
     """
     n = _count(n)
     names, lo, hi = _bounds(bounds)

@@ -31,9 +31,9 @@ Eq. (13) as printed in the paper has the denominator 1ᵀR⁻¹r; the ordinary-K
 Wynn, *Design and analysis of computer experiments*, Statist. Sci. 4 (1989) 409–435; Lophaven et al. 2002, DACE
 manual Section 3) has 1ᵀR⁻¹1 there: ŝ² = σ²[1 − rᵀR⁻¹r + (1 − 1ᵀR⁻¹r)²/(1ᵀR⁻¹1)]. The printed form is a typo:
 far from the data (r → 0) it divides by 1ᵀR⁻¹r → 0 and blows up instead of tending to σ²(1 + 1/1ᵀR⁻¹1), and
-its last term turns negative wherever 1ᵀR⁻¹r < 0. (The tests check the corrected form against the model and show the printed one differs.) We use the
-general universal-Kriging form σ²(1 + uᵀ(FᵀR⁻¹F)⁻¹u − rᵀR⁻¹r), u = FᵀR⁻¹r − f(x), which equals the corrected Eq. (13)
-for a constant regression (a test checks this).
+its last term turns negative wherever 1ᵀR⁻¹r < 0 (the tests check the corrected form against the model and show
+that the printed one differs). We use the general universal-Kriging form σ²(1 + uᵀ(FᵀR⁻¹F)⁻¹u − rᵀR⁻¹r),
+u = FᵀR⁻¹r − f(x), which equals the corrected Eq. (13) for a constant regression (a test checks this).
 
 Noisy Kriging (beyond the paper, whose simulations are deterministic for a given irregularity seed): when the
 responses are means of replicated runs, each carries a noise ε_i (independent, zero mean) and the model becomes
@@ -165,9 +165,33 @@ class Kriging:
     # ---------------------------------------------------------------------------------------------------------------
 
     def get_params(self, deep: bool = True) -> dict:
+        """The estimator's parameters (scikit-learn ``get_params``, used by ``clone`` and grid searches).
+
+        Parameters
+        ----------
+        deep : bool
+            Accepted for scikit-learn compatibility (there are no nested estimators).
+
+        Returns
+        -------
+        dict
+            The constructor parameters by name.
+        """
         return {k: getattr(self, k) for k in _PARAMS}
 
     def set_params(self, **params) -> Kriging:
+        """Set estimator parameters by name (scikit-learn ``set_params``).
+
+        Parameters
+        ----------
+        **params
+            Constructor parameters by name (see the class docstring); InputError for an unknown name.
+
+        Returns
+        -------
+        Kriging
+            self (unfitted state is not reset; call :meth:`fit` again).
+        """
         for k, v in params.items():
             if k not in _PARAMS:
                 raise InputError(f"unknown Kriging parameter {k!r}")
@@ -189,6 +213,21 @@ class Kriging:
         (for a mean of n_i replicates with sample standard deviation s_i: s_i²/n_i). The model then smooths the data
         (module docstring, "Noisy Kriging"); needs ``mode="ml"``. With ``log_response`` it is converted to the
         variance of log y by the delta method, τ_i²/y_i².
+
+        Parameters
+        ----------
+        X : (n, m) array_like or pandas.DataFrame
+            Training inputs in their own units (e.g. flat length in mm, speed in km/h); a DataFrame's column names
+            are kept as ``feature_names_in_``.
+        y : (n,) array_like or pandas.Series
+            Training responses in their own units (> 0 with ``log_response``).
+        noise_variance : (n,) array_like, optional
+            Noise variance τ_i² of each response, units of y squared.
+
+        Returns
+        -------
+        Kriging
+            self, fitted.
         """
         self._check_params()
         X, names = _as_matrix(X, "X")
@@ -392,6 +431,20 @@ class Kriging:
 
         With ``log_response`` the prediction is exp of the log-space prediction (the log-normal median) and the std
         is exp(ŷ_log)·RMSE_log (delta method).
+
+        Parameters
+        ----------
+        X : (k, m) array_like or pandas.DataFrame
+            Prediction inputs in the training units (a DataFrame is matched by column name).
+        return_std : bool
+            Also return the RMSE.
+
+        Returns
+        -------
+        mu : (k,) array
+            Predictions, units of y.
+        std : (k,) array
+            RMSE of the predictions, units of y (only with ``return_std``).
         """
         yn, mse_rel = self._predict_normalised(X)
         mu = self.y_mean_ + self.y_std_ * yn
@@ -415,7 +468,20 @@ class Kriging:
         return X
 
     def score(self, X, y) -> float:
-        """Coefficient of determination R² of ``predict(X)`` against ``y`` (scikit-learn's regressor score)."""
+        """Coefficient of determination R² of ``predict(X)`` against ``y`` (scikit-learn's regressor score).
+
+        Parameters
+        ----------
+        X : (k, m) array_like or pandas.DataFrame
+            Inputs in the training units.
+        y : (k,) array_like
+            True responses, units of y.
+
+        Returns
+        -------
+        float
+            R² (dimensionless; NaN when y is constant).
+        """
         y = _as_vector(y, "y")
         pred = self.predict(X)
         if pred.shape != y.shape:
@@ -435,6 +501,11 @@ class Kriging:
         Q = R⁻¹ − R⁻¹F(FᵀR⁻¹F)⁻¹FᵀR⁻¹, the normalised residual is (QY)_i / Q_ii (O. Dubrule, *Cross validation of
         kriging in a unique neighborhood*, Math. Geol. 15 (1983) 687–699, Eqs. 9–10, extended to universal Kriging).
         With log_response the log-space LOO prediction is exponentiated before the residual is taken.
+
+        Returns
+        -------
+        (n,) array
+            The residual of each training point, units of y.
         """
         self._check_fitted()
         n = self._S.shape[0]
@@ -486,6 +557,11 @@ class Kriging:
         ----------
         d : dict
             The stored model (schema ``trackdamage.kriging``, version 1 or 2).
+
+        Returns
+        -------
+        Kriging
+            The fitted model, predicting exactly as the one saved.
         """
         return persistence.kriging_from_dict(cls, d)
 
@@ -507,6 +583,11 @@ class Kriging:
         ----------
         path : str or pathlib.Path
             The JSON file.
+
+        Returns
+        -------
+        Kriging
+            The fitted model.
         """
         return persistence.load_json(cls, path)
 
@@ -516,7 +597,20 @@ _PARAMS = ("regression", "correlation", "mode", "log_response", "theta0", "theta
 
 
 def theta_from_length_scale(length_scale: Sequence[float] | float, correlation: str = "gauss") -> np.ndarray:
-    """θ equivalent to a scikit-learn length scale ℓ: gauss θ = 1/(2ℓ²); matern θ = 1/ℓ²; exp (1-D) θ = 1/ℓ."""
+    """θ equivalent to a scikit-learn length scale ℓ: gauss θ = 1/(2ℓ²); matern θ = 1/ℓ²; exp (1-D) θ = 1/ℓ.
+
+    Parameters
+    ----------
+    length_scale : float or sequence of float
+        scikit-learn kernel length scale(s) ℓ, in the normalised-input units of the model (ℓ > 0).
+    correlation : "gauss" | "exp" | "matern32" | "matern52"
+        The correlation model.
+
+    Returns
+    -------
+    ndarray
+        θ in the normalised-input convention (dimensionless).
+    """
     ell = np.asarray(length_scale, dtype=float)
     if correlation == "gauss":
         return 1.0 / (2.0 * ell**2)
