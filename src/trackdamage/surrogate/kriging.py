@@ -53,6 +53,10 @@ Prediction (Eq. 12) then uses Σ for the data and σ²r(x) for the covariance wi
 instead of interpolating the noisy samples; ``predict(..., return_std=True)`` returns the RMSE of the predicted MEAN
 surface f(x)ᵀβ + Z(x) (σ²[1 + uᵀ(FᵀΣ̃⁻¹F)⁻¹u − rᵀΣ̃⁻¹r], Σ̃ = Σ/σ²), without the noise of a new observation.
 ``noise=None`` (default) and no ``noise_variance`` is exactly the interpolating model above.
+
+This module holds the estimator; the likelihood search is in :mod:`.likelihood`, the JSON schema in
+:mod:`.persistence`, the input checks in :mod:`._inputs` and the DACE algebra in :mod:`.dace` (names such as
+:func:`dace_nugget`, :func:`noisy_objective` and :data:`MAX_CONDITION` stay importable from here).
 """
 
 from __future__ import annotations
