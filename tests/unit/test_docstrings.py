@@ -35,13 +35,7 @@ SRC = Path(trackdamage.__file__).resolve().parent
 #: (command-line commands by their ``help=`` texts, see the module docstring) is checked.
 ALLOWED: dict[str, str] = {}
 
-#: PENDING, not exempt: ``surrogate/kriging.py`` is being split into smaller modules (issue 11) and was left alone
-#: here; these are expected to fail (strict xfail: documenting one makes its test fail until it is removed here).
-#: Remove this whole set when the split lands with its docstrings.
-PENDING = {f"trackdamage.surrogate.kriging.{name}" for name in (
-    "dace_nugget", "noisy_objective", "theta_from_length_scale", "Kriging.get_params", "Kriging.set_params",
-    "Kriging.fit", "Kriging.predict", "Kriging.score", "Kriging.from_dict", "Kriging.save_json",
-    "Kriging.load_json")}
+PENDING: set = set()  # (the kriging split landed with its docstrings: nothing pending)
 
 #: names of methods never checked: Python's own protocol methods have a fixed, documented meaning
 DUNDER_SKIP = re.compile(r"^__\w+__$")

@@ -61,6 +61,19 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from .dace_models import (  # noqa: F401  (re-exported: the models are part of this module's interface)
+    CORRELATIONS,
+    REGRESSIONS,
+    _get,
+    corrgauss,
+    correxp,
+    corrmatern32,
+    corrmatern52,
+    n_regression_terms,
+    regpoly0,
+    regpoly1,
+    regpoly2,
+)
 
 EPS = float(np.finfo(float).eps)
 
@@ -68,173 +81,6 @@ EPS = float(np.finfo(float).eps)
 PAPER_THETA_FINDING = dict(
     regr="constant", corr="gauss", theta0=10.0, lob=0.1, upb=20.0, columns=("speed_kmh", "flat_length_mm")
 )
-
-
-# --------------------------------------------------------------------------------------------------------------------
-# Regression models (DACE regpoly0 / regpoly1 / regpoly2)
-# --------------------------------------------------------------------------------------------------------------------
-
-
-def regpoly0(S: np.ndarray) -> np.ndarray:
-    """Zero-order (constant) regression matrix, DACE ``regpoly0``: F = ones(m, 1).
-
-    Parameters
-    ----------
-    S : numpy.ndarray
-        (m, n) sites, normalised inputs [1].
-    """
-    S = np.atleast_2d(S)
-    return np.ones((S.shape[0], 1))
-
-
-def regpoly1(S: np.ndarray) -> np.ndarray:
-    """First-order regression matrix, DACE ``regpoly1``: F = [1, x_1, ..., x_n].
-
-    Parameters
-    ----------
-    S : numpy.ndarray
-        (m, n) sites, normalised inputs [1].
-    """
-    S = np.atleast_2d(S)
-    return np.hstack([np.ones((S.shape[0], 1)), S])
-
-
-def regpoly2(S: np.ndarray) -> np.ndarray:
-    """Second-order regression matrix, DACE ``regpoly2``: [1, x, x_1·x_{1..n}, x_2·x_{2..n}, ..., x_n²].
-
-    Parameters
-    ----------
-    S : numpy.ndarray
-        (m, n) sites, normalised inputs [1].
-    """
-    S = np.atleast_2d(S)
-    m, n = S.shape
-    cols = [np.ones((m, 1)), S]
-    for k in range(n):
-        cols.append(S[:, k : k + 1] * S[:, k:])
-    return np.hstack(cols)
-
-
-REGRESSIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
-    "constant": regpoly0,
-    "linear": regpoly1,
-    "quadratic": regpoly2,
-}
-
-
-def n_regression_terms(name: str, n_features: int) -> int:
-    """Number of columns of the regression matrix of model ``name`` for ``n_features`` inputs.
-
-    Parameters
-    ----------
-    name : str
-        ``"constant"``, ``"linear"`` or ``"quadratic"``.
-    n_features : int
-        Number of inputs.
-    """
-    if name == "constant":
-        return 1
-    if name == "linear":
-        return 1 + n_features
-    if name == "quadratic":
-        return 1 + n_features + n_features * (n_features + 1) // 2
-    raise InputError(f"unknown regression {name!r}; expected one of {sorted(REGRESSIONS)}")
-
-
-# --------------------------------------------------------------------------------------------------------------------
-# Correlation models, corr(theta, d) with d the (k, n) array of coordinate differences in normalised units
-# --------------------------------------------------------------------------------------------------------------------
-
-
-def corrgauss(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Gaussian correlation, DACE ``corrgauss`` and the paper's Eq. (7): r = exp(−Σ_j θ_j d_j²).
-
-    Parameters
-    ----------
-    theta : numpy.ndarray
-        (n,) correlation parameters θ_j, for normalised inputs [1].
-    d : numpy.ndarray
-        (k, n) differences between normalised sites [1].
-    """
-    theta = _theta_row(theta, d.shape[1])
-    return np.exp(-np.sum(theta * d**2, axis=1))
-
-
-def correxp(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Exponential correlation, DACE ``correxp``: r = exp(−Σ_j θ_j |d_j|) (a product of 1-D exponentials).
-
-    Parameters
-    ----------
-    theta : numpy.ndarray
-        (n,) correlation parameters θ_j, for normalised inputs [1].
-    d : numpy.ndarray
-        (k, n) differences between normalised sites [1].
-    """
-    theta = _theta_row(theta, d.shape[1])
-    return np.exp(-np.sum(theta * np.abs(d), axis=1))
-
-
-def corrmatern32(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Matérn ν = 3/2 correlation r = (1 + √3 h) exp(−√3 h), h = sqrt(Σ θ_j d_j²).
-
-    Source: Rasmussen & Williams, *Gaussian Processes for Machine Learning*, 2006, Eq. (4.17). Not part of DACE.
-    With this convention θ_j = 1/ℓ_j² for the length scale ℓ_j of scikit-learn's ``Matern(nu=1.5)``.
-
-    Parameters
-    ----------
-    theta : numpy.ndarray
-        (n,) correlation parameters θ_j, for normalised inputs [1].
-    d : numpy.ndarray
-        (k, n) differences between normalised sites [1].
-    """
-    theta = _theta_row(theta, d.shape[1])
-    h = np.sqrt(3.0 * np.sum(theta * d**2, axis=1))
-    return (1.0 + h) * np.exp(-h)
-
-
-def corrmatern52(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
-    """Matérn ν = 5/2 correlation r = (1 + √5 h + 5h²/3) exp(−√5 h), h = sqrt(Σ θ_j d_j²).
-
-    Source: Rasmussen & Williams, *Gaussian Processes for Machine Learning*, 2006, Eq. (4.17). Not part of DACE.
-    θ_j = 1/ℓ_j² for scikit-learn's ``Matern(nu=2.5)``.
-
-    Parameters
-    ----------
-    theta : numpy.ndarray
-        (n,) correlation parameters θ_j, for normalised inputs [1].
-    d : numpy.ndarray
-        (k, n) differences between normalised sites [1].
-    """
-    theta = _theta_row(theta, d.shape[1])
-    h2 = 5.0 * np.sum(theta * d**2, axis=1)
-    h = np.sqrt(h2)
-    return (1.0 + h + h2 / 3.0) * np.exp(-h)
-
-
-CORRELATIONS: dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]] = {
-    "gauss": corrgauss,
-    "exp": correxp,
-    "matern32": corrmatern32,
-    "matern52": corrmatern52,
-}
-
-
-def _theta_row(theta: np.ndarray, n: int) -> np.ndarray:
-    theta = np.asarray(theta, dtype=float).ravel()
-    if theta.size == 1:
-        theta = np.repeat(theta, n)
-    if theta.size != n:
-        raise InputError(f"theta has length {theta.size}, expected 1 or {n} (one per input)")
-    return theta[None, :]
-
-
-def _get(table: dict, name, kind: str):
-    if callable(name):
-        return name
-    try:
-        return table[name]
-    except (KeyError, TypeError):
-        raise InputError(f"unknown {kind} {name!r}; expected one of {sorted(table)}") from None
 
 
 # --------------------------------------------------------------------------------------------------------------------
@@ -291,10 +137,17 @@ def normalise(S: np.ndarray, Y: np.ndarray):
 
     Parameters
     ----------
-    S : numpy.ndarray
-        (m, n) design sites, in the inputs' units.
-    Y : numpy.ndarray
-        (m, q) responses, in the responses' units.
+    S : (m, n) array
+        Design sites, original input units.
+    Y : (m, q) array
+        Responses, original output units.
+
+    Returns
+    -------
+    Sn, Yn : arrays
+        Normalised sites and responses (dimensionless).
+    Ssc, Ysc : (2, n), (2, q) arrays
+        Column means (row 0) and standard deviations (row 1), in the original units.
     """
     mS, sS = S.mean(axis=0), S.std(axis=0, ddof=1)
     mY, sY = Y.mean(axis=0), Y.std(axis=0, ddof=1)
@@ -308,8 +161,15 @@ def pair_differences(S: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     Parameters
     ----------
-    S : numpy.ndarray
-        (m, n) sites, normalised inputs [1].
+    S : (m, n) array
+        Sites (normalised inputs).
+
+    Returns
+    -------
+    D : (m(m−1)/2, n) array
+        Differences S_k − S_l.
+    ij : (m(m−1)/2, 2) int array
+        The index pairs (k, l).
     """
     m = S.shape[0]
     ii, jj = np.triu_indices(m, k=1)
@@ -321,10 +181,17 @@ def objfunc(theta: np.ndarray, par: _Par) -> tuple[float, DaceFit | None]:
 
     Parameters
     ----------
-    theta : numpy.ndarray
-        Correlation parameters θ [1].
+    theta : (n,) array
+        Correlation parameters θ > 0 (normalised-input convention).
     par : _Par
-        The fit's fixed data (normalised sites and responses, regression matrix).
+        The normalised problem (sites' differences, responses, regression matrix, nugget μ, optional condition limit).
+
+    Returns
+    -------
+    psi : float
+        ψ(θ) (normalised output units squared); +inf where R is not positive definite or F̃ is rank deficient.
+    fit : DaceFit or None
+        σ², β, γ and the factors C, F̃, G at θ; None where ψ is +inf.
     """
     m = par.F.shape[0]
     r = par.corr(np.asarray(theta, dtype=float), par.D)
@@ -384,26 +251,28 @@ def dacefit(
 ) -> DaceModel:
     """Fit a DACE Kriging model (toolbox ``dacefit``).
 
-    Parameters follow the toolbox: ``S`` (m, n) design sites, ``Y`` (m,) or (m, q) responses, ``regr`` and ``corr``
-    by name ("constant"/"linear"/"quadratic", "gauss"/"exp"/...) or as callables, ``theta0`` start (or the fixed
-    value when ``lob``/``upb`` are None), bounds ``lob`` <= θ <= ``upb`` for the ``boxmin`` search.
     Raises :class:`InputError` for duplicate design sites, an underdetermined regression, bad θ/bounds, or when the
     whole parameter region is bad (DACE: "Bad parameter region. Try increasing upb").
 
     Parameters
     ----------
-    S : array_like
-        (m, n) design sites, in the inputs' units.
-    Y : array_like
-        (m,) or (m, q) responses, in the responses' units.
-    regr : str or callable, optional
-        Regression model.
-    corr : str or callable, optional
-        Correlation model.
-    theta0 : float or array_like, optional
-        Start (or fixed value) of θ, for normalised inputs [1].
-    lob, upb : float or array_like, optional
-        Bounds of θ [1].
+    S : (m, n) array_like
+        Design sites, original input units (a 1-D array is one input).
+    Y : (m,) or (m, q) array_like
+        Responses, original output units.
+    regr : str or callable
+        Regression model by name ("constant", "linear", "quadratic") or as ``regr(S)``.
+    corr : str or callable
+        Correlation model by name ("gauss", "exp", "matern32", "matern52") or as ``corr(theta, d)``.
+    theta0 : float or (n,) array_like
+        Starting θ (normalised-input convention), or the fixed θ when ``lob`` and ``upb`` are None.
+    lob, upb : (n,) array_like, optional
+        Bounds lob <= θ <= upb of the ``boxmin`` search.
+
+    Returns
+    -------
+    DaceModel
+        The fitted model (θ, β, γ, σ² in original output units squared, normalisation, factors, search history).
     """
     regr_f = _get(REGRESSIONS, regr, "regression")
     corr_f = _get(CORRELATIONS, corr, "correlation")
@@ -478,12 +347,23 @@ def boxmin(t0, lo, up, par: _Par):
 
     Parameters
     ----------
-    t0 : numpy.ndarray
-        Start θ [1].
-    lo, up : numpy.ndarray
-        Bounds of θ [1].
+    t0 : (n,) array_like
+        Starting θ (normalised-input convention).
+    lo, up : (n,) array_like
+        Bounds on θ (lo == up fixes a coordinate).
     par : _Par
-        The fit's fixed data.
+        The normalised problem evaluated by :func:`objfunc`.
+
+    Returns
+    -------
+    theta : (n,) array
+        The θ found.
+    psi : float
+        ψ at θ (+inf if the start is unusable).
+    fit : DaceFit or None
+        The fit at θ.
+    perf : (n + 2, nv) array
+        Every θ tried, its ψ and the step code (DACE ``perf.perf``; negative: rejected).
     """
     t, f, fit, it = _start(np.asarray(t0, float), np.asarray(lo, float), np.asarray(up, float), par)
     if np.isfinite(f):
@@ -541,6 +421,20 @@ def _start(t0, lo, up, par):
     return t, f, fit, it
 
 
+def _try(tt, t, f, fit, code: float, it: _It, par):
+    """ψ at the trial point ``tt``, recorded in ``it.perf`` with the step code (DACE's ``perf``: 2 explore, 3 move).
+
+    Returns (θ, ψ, fit, accepted): the trial if it strictly improves ψ, else the current point, and then the
+    record's code is negated as in DACE.
+    """
+    ff, fitt = objfunc(tt, par)
+    it.perf.append(np.concatenate([tt, [ff, code]]))
+    if ff < f:
+        return tt, ff, fitt, True
+    it.perf[-1][-1] = -code
+    return t, f, fit, False
+
+
 def _explore(t, f, fit, it: _It, par):
     for j in it.ne:
         tt = t.copy()
@@ -554,21 +448,11 @@ def _explore(t, f, fit, it: _It, par):
         else:
             atbd = False
             tt[j] = min(it.up[j], t[j] * DD)
-        ff, fitt = objfunc(tt, par)
-        it.perf.append(np.concatenate([tt, [ff, 2.0]]))
-        if ff < f:
-            t, f, fit = tt, ff, fitt
-        else:
-            it.perf[-1][-1] = -2.0
-            if not atbd:  # try decrease
-                tt = tt.copy()
-                tt[j] = max(it.lo[j], t[j] / DD)
-                ff, fitt = objfunc(tt, par)
-                it.perf.append(np.concatenate([tt, [ff, 2.0]]))
-                if ff < f:
-                    t, f, fit = tt, ff, fitt
-                else:
-                    it.perf[-1][-1] = -2.0
+        t, f, fit, ok = _try(tt, t, f, fit, 2.0, it, par)
+        if not ok and not atbd:  # try decrease
+            tt = tt.copy()
+            tt[j] = max(it.lo[j], t[j] / DD)
+            t, f, fit, _ = _try(tt, t, f, fit, 2.0, it, par)
     return t, f, fit
 
 
@@ -582,13 +466,10 @@ def _move(th, t, f, fit, it: _It, par):
     rept = True
     while rept:
         tt = np.minimum(it.up, np.maximum(it.lo, t * v))
-        ff, fitt = objfunc(tt, par)
-        it.perf.append(np.concatenate([tt, [ff, 3.0]]))
-        if ff < f:
-            t, f, fit = tt, ff, fitt
+        t, f, fit, ok = _try(tt, t, f, fit, 3.0, it, par)
+        if ok:
             v = v**2
         else:
-            it.perf[-1][-1] = -3.0
             rept = False
         if np.any((tt == it.lo) | (tt == it.up)):
             rept = False
@@ -601,30 +482,70 @@ def _move(th, t, f, fit, it: _It, par):
 # --------------------------------------------------------------------------------------------------------------------
 
 
+def predict_normalised(sx, S, theta, corr, regr, beta, gamma, C, Ft, G) -> tuple[np.ndarray, np.ndarray]:
+    """DACE ``predictor`` in normalised units: ŷ = f(x)ᵀβ + r(x)ᵀγ and the MSE / σ², 1 + uᵀ(F̃ᵀF̃)⁻¹u − r̃ᵀr̃.
+
+    Lophaven et al. 2002, Section 2 (the predictor and its mean squared error), with r̃ = C⁻¹r and u = F̃ᵀr̃ − f(x).
+
+    Parameters
+    ----------
+    sx : (k, n) array
+        Prediction sites, normalised inputs ((x − mean)/std of the design sites).
+    S : (m, n) array
+        Normalised design sites.
+    theta : (n,) array
+        Correlation parameters (normalised-input convention).
+    corr, regr : callable
+        Correlation ``corr(theta, d)`` and regression ``regr(S)`` functions (:data:`CORRELATIONS`,
+        :data:`REGRESSIONS`).
+    beta, gamma : array
+        GLS coefficients β ((p,) or (p, q)) and γ = R⁻¹(Y − Fβ) ((m,) or (m, q)), normalised output units.
+    C, Ft, G : array
+        Lower Cholesky factor of R, F̃ = C⁻¹F and the triangular G of F̃ = QG (:class:`DaceFit`).
+
+    Returns
+    -------
+    sy : (k,) or (k, q) array
+        Predictions in normalised output units.
+    mse_n : (k,) array
+        MSE divided by the process variance σ² (dimensionless; may be slightly negative by round-off).
+    """
+    from scipy.linalg import solve_triangular
+
+    k, n = sx.shape
+    m = S.shape[0]
+    dx = (sx[:, None, :] - S[None, :, :]).reshape(k * m, n)
+    r = corr(theta, dx).reshape(k, m).T  # (m, k)
+    f = regr(sx)  # (k, p)
+    sy = f @ beta + r.T @ gamma
+    rt = _solve_lower(C, r)
+    u = Ft.T @ rt - f.T
+    v = solve_triangular(G, u, trans="T", lower=False)  # G'v = u  (DACE: v = G \ u with G stored transposed)
+    mse_n = 1.0 + np.sum(v**2, axis=0) - np.sum(rt**2, axis=0)
+    return sy, mse_n
+
+
 def predictor(x, model: DaceModel) -> tuple[np.ndarray, np.ndarray]:
     """DACE ``predictor``: predictions ŷ(x) and MSE at the rows of ``x`` (original units), shapes (k, q).
 
     Parameters
     ----------
-    x : array_like
-        (k, n) prediction sites, in the inputs' units.
+    x : (k, n) array_like
+        Prediction sites in the original input units.
     model : DaceModel
-        The fitted model.
+        A model from :func:`dacefit`.
+
+    Returns
+    -------
+    y : (k, q) array
+        Predictions in the original output units.
+    mse : (k, q) array
+        Mean squared error of the predictions (original output units squared).
     """
     x = np.atleast_2d(np.asarray(x, dtype=float))
     sx = (x - model.Ssc[0]) / model.Ssc[1]
-    k, n = sx.shape
-    m = model.S.shape[0]
-    dx = (sx[:, None, :] - model.S[None, :, :]).reshape(k * m, n)
-    r = model.corr(model.theta, dx).reshape(k, m).T  # (m, k)
-    f = model.regr(sx)  # (k, p)
-    sy = f @ model.beta + r.T @ model.gamma
+    sy, mse_n = predict_normalised(sx, model.S, model.theta, model.corr, model.regr, model.beta, model.gamma,
+                                   model.C, model.Ft, model.G)
     y = model.Ysc[0] + model.Ysc[1] * sy
-    rt = _solve_lower(model.C, r)
-    u = model.Ft.T @ rt - f.T
-    from scipy.linalg import solve_triangular
-
-    v = solve_triangular(model.G, u, trans="T", lower=False)  # G'v = u  (DACE: v = G \ u with G stored transposed)
-    mse_n = 1.0 + np.sum(v**2, axis=0) - np.sum(rt**2, axis=0)
     mse = np.outer(mse_n, model.sigma2)
     return y, mse

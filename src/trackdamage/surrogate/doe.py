@@ -6,8 +6,9 @@ The paper (Ye et al., Section 3.2) samples by the "uniform experimental design s
 A. Sudjianto, *Design and Modeling for Computer Experiments*, Chapman & Hall/CRC, 2006, Section 3.3.3 and 3.5):
 for n runs and generating vector h = (h₁, ..., h_s) with 1 <= h_j < n, gcd(h_j, n) = 1, the lattice
 u_kj = k·h_j mod n (0 read as n), k = 1..n, and the design x_kj = (2u_kj − 1)/(2n). Among the candidate
-generators the one with the smallest centred L2 discrepancy (Hickernell 1998; ``scipy.stats.qmc.discrepancy``
-with ``method="CD"``) is kept. Every column of a GLP design is a permutation of the n levels (2i − 1)/(2n).
+generators the one with the smallest centred L2 discrepancy (F. J. Hickernell, *A generalized discrepancy and
+quadrature error bound*, Math. Comp. 67 (1998) 299–322; ``scipy.stats.qmc.discrepancy`` with ``method="CD"``) is
+kept. Every column of a GLP design is a permutation of the n levels (2i − 1)/(2n).
 """
 
 from __future__ import annotations
@@ -29,12 +30,13 @@ def full_grid(levels: Mapping[str, Sequence[float]]) -> pd.DataFrame:
 
     Parameters
     ----------
-    levels : Mapping of str to sequence of float
-        Factor name -> its distinct levels, in the factor's own unit.
+    levels : mapping {factor name: sequence of float}
+        The distinct levels of each factor, in its own units (e.g. speeds in km/h, flat lengths in mm).
 
     Returns
     -------
     pandas.DataFrame
+        One row per combination, one column per factor.
     """
     if not isinstance(levels, Mapping) or not levels:
         raise InputError("levels must be a non-empty mapping {factor name: sequence of levels}")
@@ -56,15 +58,16 @@ def latin_hypercube(n: int, bounds: Mapping[str, tuple[float, float]], seed: int
     Parameters
     ----------
     n : int
-        Number of points.
-    bounds : Mapping of str to tuple of float
-        Factor name -> (low, high), in the factor's own unit (e.g. mm, km/h).
-    seed : int, optional
-        Random seed.
+        Number of points (>= 1).
+    bounds : mapping {factor name: (low, high)}
+        Range of each factor, in its own units (e.g. km/h, mm); low < high.
+    seed : int
+        Seed of the hypercube.
 
     Returns
     -------
     pandas.DataFrame
+        ``n`` rows, one column per factor, in the factors' units.
     """
     from scipy.stats import qmc
 
@@ -80,11 +83,12 @@ def coprimes(n: int) -> list[int]:
     Parameters
     ----------
     n : int
-        A positive integer.
+        Number of runs of the lattice (>= 1).
 
     Returns
     -------
     list of int
+        The generators h coprime to n.
     """
     if n == 1:
         return [1]
@@ -99,12 +103,12 @@ def glp_lattice(n: int, h: Sequence[int]) -> np.ndarray:
     n : int
         Number of points.
     h : sequence of int
-        Generating vector.
+        Generating vector (one integer coprime to n per factor).
 
     Returns
     -------
-    numpy.ndarray
-        (n, s) points in [0, 1]^s.
+    (n, s) array
+        The points, dimensionless in [0, 1].
     """
     k = np.arange(1, n + 1)[:, None]
     u = (k * np.asarray(h, dtype=np.int64)[None, :]) % n
@@ -117,13 +121,13 @@ def centred_l2_discrepancy(x: np.ndarray) -> float:
 
     Parameters
     ----------
-    x : numpy.ndarray
-        (n, s) points in [0, 1]^s.
+    x : (n, s) array
+        Points in the unit cube [0, 1]^s.
 
     Returns
     -------
     float
-        CD2 [1].
+        CD2 (dimensionless; smaller is more uniform).
     """
     from scipy.stats import qmc
 
@@ -141,16 +145,18 @@ def uniform_design_unit(n: int, s: int, seed: int = 0) -> tuple[np.ndarray, tupl
     Parameters
     ----------
     n : int
-        Number of runs.
+        Number of runs (>= 1).
     s : int
-        Number of factors.
-    seed : int, optional
-        Random seed (only for s above the number of coprimes).
+        Number of factors (>= 1).
+    seed : int
+        Seed used only when s exceeds the number of integers coprime to n.
 
     Returns
     -------
-    tuple
-        Points (n, s) in [0, 1]^s and the generating vector h.
+    points : (n, s) array
+        The design in [0, 1]^s (dimensionless).
+    h : tuple of int
+        Its generating vector.
     """
     n = _count(n)
     if s < 1:
@@ -187,15 +193,16 @@ def uniform_design(n: int, bounds: Mapping[str, tuple[float, float]], seed: int 
     Parameters
     ----------
     n : int
-        Number of runs.
-    bounds : Mapping of str to tuple of float
-        Factor name -> (low, high), in the factor's own unit (e.g. mm, km/h).
-    seed : int, optional
-        Random seed.
+        Number of runs (>= 1).
+    bounds : mapping {factor name: (low, high)}
+        Range of each factor, in its own units (e.g. km/h, mm); low < high.
+    seed : int
+        Passed to :func:`uniform_design_unit`.
 
     Returns
     -------
     pandas.DataFrame
+        ``n`` rows, one column per factor, in the factors' units.
     """
     n = _count(n)
     names, lo, hi = _bounds(bounds)
