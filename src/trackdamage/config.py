@@ -46,6 +46,9 @@ def check_wheel_name(v: Any) -> str:
     return w
 
 
+#: smallest curve radius a run accepts (m): a wheelset of the sizes here still runs through it on its flange
+MIN_CURVE_RADIUS_M = 100.0
+
 #: highest speed a run accepts (km/h): well above the wheel-on-rail world record, 574.8 km/h (TGV V150, 2007),
 #: because critical-speed searches scan beyond it (tests/regression/test_engine2_stability.py scans to 700 km/h)
 MAX_SPEED_KMH = 1000.0
@@ -146,6 +149,12 @@ class RunConfig(InputModel):
     )
     layout: str = Field("straight", description="track layout (trackdamage.track.layout): a registered name; "
                         "'straight' = the paper's tangent track with the run's irregularity")
+    curve_radius_m: float = Field(0.0, ge=0.0, description="radius of a curve (m) entered after the settling distance "
+                                  "through a transition; 0 = tangent track (trackdamage.track.curve)")
+    cant_mm: float = Field(0.0, ge=0.0, lt=300.0, description="cant of the curve (mm over 1500 mm, EN 13803)")
+    transition_m: float | None = Field(None, ge=0.0, description="length of the clothoid transition with its linear "
+                                       "cant ramp (m); None = a 2 mm/m cant ramp, at least 20 m")
+    curve_direction: Literal["left", "right"] = Field("left", description="the curve turns to the left or right")
 
     @field_validator("axle_torque_kNm")
     @classmethod
@@ -158,6 +167,22 @@ class RunConfig(InputModel):
     @classmethod
     def _wheel_name(cls, v: str) -> str:
         return check_wheel_name(v)
+
+    @model_validator(mode="after")
+    def _curve(self) -> "RunConfig":
+        """A curve needs a radius of at least :data:`MIN_CURVE_RADIUS_M`; cant and transition need a curve."""
+        if self.curve_radius_m == 0.0:
+            if self.cant_mm != 0.0 or self.transition_m is not None or self.curve_direction != "left":
+                raise ValueError(f"cant_mm, transition_m and curve_direction describe a curve: set curve_radius_m > 0 "
+                                 f"(got cant_mm={self.cant_mm!r}, transition_m={self.transition_m!r}, "
+                                 f"curve_direction={self.curve_direction!r})")
+        elif self.curve_radius_m < MIN_CURVE_RADIUS_M:
+            raise ValueError(f"curve_radius_m must be 0 (tangent) or at least {MIN_CURVE_RADIUS_M:g} m, got "
+                             f"{self.curve_radius_m:g}")
+        elif self.layout != "straight":
+            raise ValueError(f"curve_radius_m builds the built-in curve; it cannot be combined with layout "
+                             f"{self.layout!r}")
+        return self
 
     @field_validator("layout")
     @classmethod
@@ -175,6 +200,9 @@ class RunConfig(InputModel):
         data = handler(self)
         if data.get("layout") == "straight":  # likewise for the default layout
             data.pop("layout", None)
+        if data.get("curve_radius_m") == 0.0:  # and for tangent track (no curve fields)
+            for key in ("curve_radius_m", "cant_mm", "transition_m", "curve_direction"):
+                data.pop(key, None)
         if not data.get("defects"):
             data.pop("defects", None)
         else:

@@ -7,7 +7,7 @@ What is estimated:
 
 * **steps** of one run, ``distance / (V dt)``, the same expression :class:`~trackdamage.simulation.Simulation` uses;
 * **memory of the stored histories** of one run, exactly the arrays the integrators allocate
-  (:func:`trackdamage.solver.integrate.integrate`): per step and wheel the variant's recorded outputs (full model:
+  (:func:`trackdamage.solver.integrator.integrate`): per step and wheel the variant's recorded outputs (full model:
   4 floats, vertical model: 2) plus the time vector, and every ``output_every`` steps the decimated state (``ndof``
   floats), its time and the variant's per-wheel outputs (full model: 13 floats per wheel, vertical model: 5), all
   float64;

@@ -21,7 +21,7 @@ negated when loaded.
 Layers (docs/architecture.md): ``Simulation`` loads and checks the input, assembles the vehicle and track bodies,
 asks the model variant (:mod:`trackdamage.solver.variants`) for its model through the one builder
 (:mod:`trackdamage.solver.model`), places the track layout (:mod:`trackdamage.track.layout`) and the wheel defects,
-integrates with the one stepper (:mod:`trackdamage.solver.integrate`) and hands the time histories to the
+integrates with the one stepper (:mod:`trackdamage.solver.integrator`) and hands the time histories to the
 post-processing layer (:mod:`trackdamage.postprocess`: the run layout, the evaluation window and every summary key
 are described there and in :mod:`trackdamage.postprocess.schema`).
 """
@@ -46,11 +46,12 @@ from .postprocess.histories import RunContext, dof_units
 from .postprocess.summary import summarize
 from .solver.equilibrium import static_equilibrium
 from .solver.histories import Histories
-from .solver.integrate import integrate
+from .solver.integrator import integrate
 from .solver.model import build_model, configure
 from .solver.variants import RunSetup, WheelSpec, get_variant, variant_names
 from .solver.variants.vertical import CREEP_TABLE_EPS_MAX, CREEP_TABLE_POINTS, creep_table
 from .track import build_moving_track
+from .track.curve import cant_deficiency_mm
 from .track.layout import TrackLayout, get_layout
 from .track.moving_track import rail_crown_offset
 from .vehicle import assemble_vehicle
@@ -64,6 +65,9 @@ from .constants import FLANGE_BACK_SPACING, GRAVITY  # noqa: E402  (re-exported:
 MAX_PENETRATION = 2.0e-3
 #: minimum number of time steps per period of the wheel-rail contact resonance
 MIN_STEPS_PER_CONTACT_PERIOD = 10
+#: distance (m) the last wheelset runs into a circular curve before the evaluation window opens (CHOICE: the
+#: transients of the transition die out within it in the tests, tests/regression/test_curving.py)
+CURVE_SETTLING_M = 10.0
 #: irregularity grid spacing (m)
 IRREGULARITY_DX = 0.05
 
@@ -230,8 +234,24 @@ class Simulation:
         cfg, V, R0, xw = self.config, self.speed, self.wheel_radius, self.wheelset_x
         s_start = (max(xw) - min(xw)) + 1.0
         length = s_start + cfg.distance_m + 2.0
-        if layout is None:
-            layout = get_layout(cfg.layout)(cfg, length, IRREGULARITY_DX, self.track["run"]["irregularity_band_m"])
+        band = self.track["run"]["irregularity_band_m"]
+        #: travelled distance (m) from which the summary's evaluation window runs (steady state)
+        self.window_start = self.settling
+        if layout is None and cfg.curve_radius_m > 0.0:
+            # the built-in curve (trackdamage.track.curve): its transition starts where the leading wheelset stands
+            # after the settling distance; the window opens once the last wheelset (1 m into the track at t = 0) has
+            # run CURVE_SETTLING_M into the circular curve
+            from .track.curve import curved_track
+
+            layout = curved_track(cfg, length, IRREGULARITY_DX, band, start=s_start + self.settling)
+            self.window_start = max(self.settling, layout.curve_start - 1.0 + CURVE_SETTLING_M)
+            need = self.window_start + 2 * 2 * math.pi * R0
+            if cfg.distance_m < need:
+                raise InputError(f"distance {cfg.distance_m:g} m ends before the steady curve: the window opens at "
+                                 f"{self.window_start:.3g} m (settling, transition {layout.transition:g} m, the "
+                                 f"vehicle into the curve); need distance_m >= {need:.3g} m (two wheel revolutions)")
+        elif layout is None:
+            layout = get_layout(cfg.layout)(cfg, length, IRREGULARITY_DX, band)
         self.layout = layout
         self.irregularity = getattr(layout, "track_irregularity", None)
         tables = layout.tables(length, IRREGULARITY_DX)
@@ -320,7 +340,8 @@ class Simulation:
             static_wheel_load=self.static_wheel_load, axle_torque=self.axle_torque, n_steps=self.n_steps,
             q_static=self.q_static, dof_labels=m.dofmap.labels(), dof_units=dof_units(d for _, d in m.dofmap.entries),
             gauge_change=self._gauge_change if self.variant.lateral else None, engine_version=ENGINE_VERSION,
-            lateral=self.variant.lateral)
+            lateral=self.variant.lateral, window_start=self.window_start, vehicle_mass=self.vehicle_model.mass,
+            cant_deficiency_mm=cant_deficiency_mm(self.speed, cfg.curve_radius_m, cfg.cant_mm, GRAVITY))
 
     def _healthy_wheel_index(self) -> int:
         """The other wheel of the chosen wheel's wheelset."""

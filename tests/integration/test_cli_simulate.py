@@ -50,6 +50,17 @@ def test_vertical_model_option():
     assert "--model" in h.stdout and "vertical" in h.stdout
 
 
+def test_curve_options():
+    r = _run("--speed", "70", "--curve-radius", "600", "--cant-mm", "60", "--transition-m", "30", "--distance", "100",
+             "--irregularity", "none", "--json", timeout=300)
+    assert r.returncode == 0, r.stderr
+    s = json.loads(r.stdout)
+    assert s["curve_radius_m"] == 600.0 and s["cant_mm"] == 60.0 and s["cant_deficiency_mm"] > 0
+    assert s["Y_mean_kN_all"]["1R"] > 2.0 and s["transition"]["Y_max_kN"] > 0
+    h = subprocess.run([EXE, "simulate", "--help"], capture_output=True, text=True, timeout=60)
+    assert "--curve-radius" in h.stdout and "--cant-mm" in h.stdout
+
+
 @pytest.mark.parametrize(
     "args,needle",
     [
@@ -60,6 +71,10 @@ def test_vertical_model_option():
         (["--speed", "30", "--flat-length", "10", "--dt-ms", "1"], "too large to resolve the wheel-rail contact"),
         (["--speed", "30", "--flat-length", "10", "--irregularity", "bogus.csv"], "bogus.csv"),
         (["--speed", "30", "--flat-length", "10", "--model", "lateral"], "--model must be"),
+        (["--speed", "30", "--cant-mm", "50"], "set curve_radius_m > 0"),
+        (["--speed", "30", "--curve-radius", "40"], "at least 100 m"),
+        (["--speed", "30", "--curve-radius", "600", "--curve-direction", "up"], "curve_direction"),
+        (["--speed", "30", "--curve-radius", "600", "--distance", "30"], "ends before the steady curve"),
     ],
 )
 def test_bad_input_one_line_error(args, needle):

@@ -17,6 +17,10 @@ from pathlib import Path
 GOLDEN = Path(__file__).resolve().parents[1] / "data" / "golden" / "engine_golden.json"
 #: summary keys that are not results of the physics (timing, version label)
 IGNORED = {"wall_s", "engine_version"}
+#: keys added to the summary after the golden runs were recorded (curves: the run's curve inputs, the window,
+#: per-wheel mean Y and the transition's peaks); a golden run has none of them, the values it has must not change
+ADDED_AFTER_GOLDEN = {"curve_radius_m", "cant_mm", "cant_deficiency_mm", "vehicle_mass_kg", "window_start_m",
+                      "Y_mean_kN_all", "transition"}
 
 
 def cases() -> list[dict]:
@@ -43,7 +47,7 @@ def comparable(summary: dict) -> dict:
         if isinstance(v, float) and math.isnan(v):
             return "nan"
         return v
-    return {k: clean(v) for k, v in summary.items() if k not in IGNORED}
+    return {k: clean(v) for k, v in summary.items() if k not in IGNORED and k not in ADDED_AFTER_GOLDEN}
 
 
 def mismatches(expected, actual, rtol: float = 1e-9, path: str = "") -> list[str]:

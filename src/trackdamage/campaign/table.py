@@ -58,8 +58,10 @@ def build_table(plan: list[PlannedRun], store: RunStore, axes: tuple[str, ...]) 
     config_fields = list(axes) + [f for f in RunConfig.model_fields if f not in axes]
     if not any(run.config.defects for run in plan):  # a table without defects has no defects column (as before it)
         config_fields.remove("defects")
-    if all(run.config.layout == "straight" for run in plan) and "layout" not in axes:  # likewise the layout
-        config_fields.remove("layout")
+    for field, default in (("layout", "straight"), ("curve_radius_m", 0.0), ("cant_mm", 0.0), ("transition_m", None),
+                           ("curve_direction", "left")):  # likewise the layout and curve fields when all default
+        if field not in axes and all(getattr(run.config, field) == default for run in plan):
+            config_fields.remove(field)
     rows: list[dict[str, Any]] = []
     summary_keys: list[str] = []
     for run in plan:

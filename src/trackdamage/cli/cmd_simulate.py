@@ -57,6 +57,12 @@ def simulate(
     axle_torque: Optional[float] = typer.Option(None, "--axle-torque",
                                                 help="torque on every axle (kN m): + traction, - braking; "
                                                      "default: the vehicle parameter set's (coasting)"),
+    curve_radius: Optional[float] = typer.Option(None, "--curve-radius",
+                                                 help="radius of a curve (m) after the settling distance; 0 = tangent"),
+    cant_mm: Optional[float] = typer.Option(None, "--cant-mm", help="cant of the curve (mm over 1500 mm)"),
+    transition_m: Optional[float] = typer.Option(None, "--transition-m",
+                                                 help="clothoid transition with its cant ramp (m); default 2 mm/m"),
+    curve_direction: Optional[str] = typer.Option(None, "--curve-direction", help="left | right"),
     model: Optional[str] = typer.Option(None, "--model",
                                         help="full = engine II (lateral dynamics, contact tables, full creep; default); "
                                              "vertical = engine I (vertical-longitudinal model only, faster)"),
@@ -69,7 +75,8 @@ def simulate(
     from ..simulation import Simulation
 
     for name, val in (("speed", speed), ("flat-length", flat_length), ("distance", distance), ("dt-ms", dt_ms),
-                      ("axle-torque", axle_torque)):
+                      ("axle-torque", axle_torque), ("curve-radius", curve_radius), ("cant-mm", cant_mm),
+                      ("transition-m", transition_m)):
         if val is not None and not math.isfinite(val):
             raise InputError(f"--{name} must be a finite number, got {val!r}")
     if speed is not None and speed <= 0:
@@ -81,7 +88,8 @@ def simulate(
         raise InputError(f"--model must be 'full' or 'vertical', got {model!r}")
     cfg = base.updated(speed_kmh=speed, flat_length_mm=flat_length, wheel=wheel, distance_m=distance, dt_ms=dt_ms,
                        seed=seed, irregularity=irregularity, flat_shape=flat_shape, model=model,
-                       axle_torque_kNm=axle_torque)
+                       axle_torque_kNm=axle_torque, curve_radius_m=curve_radius, cant_mm=cant_mm,
+                       transition_m=transition_m, curve_direction=curve_direction)
     # output paths and formats before any work (a wrong extension must not cost a whole run)
     if out is not None:
         check_output_path(out, NETCDF_FORMATS, "--out")

@@ -92,6 +92,13 @@ class RunContext:
         vertical model.
     engine_version : str
         Engine version label.
+    window_start : float, optional
+        Travelled distance (m) from which the evaluation window runs (the steady part); default ``settling``. On a
+        curve the part from ``settling`` to it is the transition, summarised apart.
+    vehicle_mass : float
+        The vehicle's mass (kg).
+    cant_deficiency_mm : float
+        Cant deficiency of the run (mm; 0 on tangent track).
     lateral : bool, optional
         Whether the variant has lateral dynamics (the full summary with Y, wear with spin and running safety) or not
         (the vertical summary); default: ``model == "full"``.
@@ -117,10 +124,15 @@ class RunContext:
     gauge_change: Optional[Callable[[np.ndarray], np.ndarray]]
     engine_version: str
     lateral: Optional[bool] = None
+    window_start: Optional[float] = None
+    vehicle_mass: float = 0.0
+    cant_deficiency_mm: float = 0.0
 
     def __post_init__(self) -> None:
         if self.lateral is None:
             self.lateral = self.model == "full"
+        if self.window_start is None:
+            self.window_start = self.settling
         if self.lateral and self.gauge_change is None:
             raise InputError("the full model's RunContext needs gauge_change (rows of q -> gauge change per wheelset)")
 

@@ -95,7 +95,39 @@ def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
     out["healthy_wheel"] = ctx.healthy_wheel
     out["Y_qst_kN_all"] = {nm: quasi_static_value(h.recorded("Y")[keep, i], ctx.dt) / 1e3
                            for i, nm in enumerate(ctx.wheel_names)}
+    out["Y_mean_kN_all"] = {nm: float(np.mean(Y[:, i])) / 1e3 for i, nm in enumerate(ctx.wheel_names)}
+    out["transition"] = transition_peaks(h, ctx)
     return out
+
+
+def transition_peaks(h: Histories, ctx: RunContext) -> dict:
+    """Peaks over the part of the run before the steady evaluation window (a curve's transition and the vehicle's
+    entry into the circular curve, from the settling distance to ``ctx.window_start``): ``{}`` on tangent track.
+
+    Parameters
+    ----------
+    h : Histories
+        The per-step ``Q``, ``Y`` records (N).
+    ctx : RunContext
+        ``settling`` and ``window_start`` (m travelled), ``dt`` (s), ``speed`` (m/s), the wheel pairs.
+
+    Returns
+    -------
+    dict
+        ``Y_over_Q_2m``, ``sum_Y_2m_kN``, ``Y_max_kN`` (largest |Y| of any wheel) and ``Q_max_kN`` over that part.
+    """
+    from ..damage.quasistatic import sliding_mean_max
+
+    d = h.t_full * ctx.speed
+    part = (d >= ctx.settling - WINDOW_TOL) & (d < ctx.window_start - WINDOW_TOL)
+    if ctx.window_start <= ctx.settling or np.count_nonzero(part) < 2:
+        return {}
+    Q, Y = h.recorded("Q")[part], h.recorded("Y")[part]
+    dt, ds = ctx.dt, ctx.dt * ctx.speed
+    sum_y = [sliding_mean_max(Y[:, left] - Y[:, right], ds, SLIDING_WINDOW_M, dt) for left, right in ctx.wheelsets]
+    yq = [sliding_mean_max(y_over_q(Y[:, i], Q[:, i]), ds, SLIDING_WINDOW_M, dt) for i in range(Q.shape[1])]
+    return {"Y_over_Q_2m": max(yq), "sum_Y_2m_kN": max(sum_y) / 1e3, "Y_max_kN": float(np.max(np.abs(Y))) / 1e3,
+            "Q_max_kN": float(np.max(Q)) / 1e3}
 
 
 def vertical_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
@@ -149,7 +181,7 @@ def evaluation_window(h: Histories, ctx: RunContext) -> tuple[np.ndarray, float,
     from ..damage.peaks import rotation_period
 
     period = rotation_period(ctx.wheel_radius, ctx.speed)
-    keep = h.t_full * ctx.speed >= ctx.settling - WINDOW_TOL
+    keep = h.t_full * ctx.speed >= ctx.window_start - WINDOW_TOL
     return h.t_full[keep], period, keep
 
 
@@ -363,7 +395,7 @@ def gauge_widening(h: Histories, ctx: RunContext) -> dict:
     dict
         ``gauge_widening_mm``, ``gauge_widening_dynamic_mm``, ``gauge_narrowing_dynamic_mm`` (mm).
     """
-    gauge = ctx.gauge_change(h.q[h.t * ctx.speed >= ctx.settling - WINDOW_TOL])
+    gauge = ctx.gauge_change(h.q[h.t * ctx.speed >= ctx.window_start - WINDOW_TOL])
     g_static = ctx.gauge_change(ctx.q_static[None, :])
     return {
         "gauge_widening_mm": float(np.max(gauge)) * 1e3,
@@ -400,6 +432,11 @@ def run_inputs(ctx: RunContext, wall_s: float) -> dict:
         "settling_m": float(ctx.settling),
         "static_wheel_load_kN": ctx.static_wheel_load / 1e3,
         "axle_torque_kNm": float(ctx.axle_torque) / 1e3,
+        "curve_radius_m": float(cfg.curve_radius_m),
+        "cant_mm": float(cfg.cant_mm),
+        "cant_deficiency_mm": float(ctx.cant_deficiency_mm),
+        "vehicle_mass_kg": float(ctx.vehicle_mass),
+        "window_start_m": float(ctx.window_start),
         "sim_s": float(ctx.n_steps * ctx.dt),
         "wall_s": float(wall_s),
         "engine_version": ctx.engine_version,
@@ -408,4 +445,4 @@ def run_inputs(ctx: RunContext, wall_s: float) -> dict:
 
 __all__ = ["summarize", "full_model_summary", "vertical_model_summary", "evaluation_window", "mean_with_ci95",
            "peak_force_damage", "y_over_q", "lateral_force_values", "wear_and_rcf", "running_safety",
-           "gauge_widening", "run_inputs"]
+           "gauge_widening", "run_inputs", "transition_peaks"]

@@ -5,7 +5,7 @@
 * :mod:`.variants`: the model variants (``vertical``, ``full``), each its slot tables and compiled right-hand side;
 * :mod:`.model`: the one builder (:func:`build_model`) and the model's arrays;
 * :mod:`.equilibrium`: the one static-equilibrium solver;
-* :mod:`.stepper`: the one compiled RK4 stepper; :mod:`.integrate`: chunked integration into :class:`Histories`;
+* :mod:`.stepper`: the one compiled RK4 stepper; :mod:`.integrator`: chunked integration into :class:`Histories`;
 * :mod:`.reference`: the pure-Python twins of the compiled code.
 
 The names below load on first use, so that importing a light submodule (e.g. :mod:`.histories`) does not compile or
@@ -17,7 +17,7 @@ from __future__ import annotations
 import importlib
 
 _LAZY = {
-    "static_equilibrium": ".equilibrium", "Histories": ".histories", "integrate": ".integrate", "Model": ".model",
+    "static_equilibrium": ".equilibrium", "Histories": ".histories", "integrate": ".integrator", "Model": ".model",
     "build_model": ".model", "Body": ".system", "DofMap": ".system", "ForceElement": ".system",
     "pack_elements": ".system", "stiffness_matrix": ".system",
 }
