@@ -119,16 +119,8 @@ def fastsim_linear_limit(a: float, b: float, xi: float, eta: float, phi: float, 
 
     Parameters
     ----------
-    a, b : float
-        Semi-axes of the contact ellipse, rolling and lateral [m].
-    xi, eta : float
-        Longitudinal and lateral creepages [1].
-    phi : float
-        Spin creepage [1/m].
-    G : float
-        Shear modulus [Pa].
-    C11, C22, C23 : float
-        Kalker's creep coefficients [1].
+    a, b, xi, eta, phi, G, C11, C22, C23 : float
+        As in :func:`linear_kalker` (units there).
 
     Returns
     -------
@@ -247,25 +239,10 @@ def fastsim_many(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, ny=
 
     Parameters
     ----------
-    a, b : numpy.ndarray
-        Semi-axes of the contact ellipse, rolling (x) and lateral (y) [m].
-    N : numpy.ndarray
-        Normal load [N].
-    xi, eta : numpy.ndarray
-        Longitudinal and lateral creepages [1].
-    phi : numpy.ndarray
-        Spin creepage [1/m].
-    mu : numpy.ndarray
-        Coefficient of friction [1].
-    G : float
-        Shear modulus [Pa].
-    C11, C22, C23 : numpy.ndarray
-        Kalker's creep coefficients for a/b [1].
-    nx, ny : int, optional
-        Number of cells per strip and of strips of the grid [1].
-    elliptic_bound : bool, optional
-        True: traction bound from the elliptical Hertz pressure; False: Kalker's parabolic pressure (module
-        docstring).
+    a, b, N, xi, eta, phi, mu, C11, C22, C23 : numpy.ndarray
+        One value per contact, each as in :func:`fastsim` (units there).
+    G, nx, ny, elliptic_bound : float, int, int, bool
+        As in :func:`fastsim`, shared by all contacts.
 
     Returns
     -------
@@ -290,25 +267,8 @@ def fastsim_py(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, ny=DE
 
     Parameters
     ----------
-    a, b : float
-        Semi-axes of the contact ellipse, rolling (x) and lateral (y) [m].
-    N : float
-        Normal load [N].
-    xi, eta : float
-        Longitudinal and lateral creepages [1].
-    phi : float
-        Spin creepage [1/m].
-    mu : float
-        Coefficient of friction [1].
-    G : float
-        Shear modulus [Pa].
-    C11, C22, C23 : float
-        Kalker's creep coefficients for a/b [1].
-    nx, ny : int, optional
-        Number of cells per strip and of strips of the grid [1].
-    elliptic_bound : bool, optional
-        True: traction bound from the elliptical Hertz pressure; False: Kalker's parabolic pressure (module
-        docstring).
+    a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx, ny, elliptic_bound : float, int, bool
+        As in :func:`fastsim` (units there).
 
     Returns
     -------
@@ -335,31 +295,16 @@ def fastsim_detail(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx=DEFAULT_NX, n
 
     Parameters
     ----------
-    a, b : float
-        Semi-axes of the contact ellipse, rolling (x) and lateral (y) [m].
-    N : float
-        Normal load [N].
-    xi, eta : float
-        Longitudinal and lateral creepages [1].
-    phi : float
-        Spin creepage [1/m].
-    mu : float
-        Coefficient of friction [1].
-    G : float
-        Shear modulus [Pa].
-    C11, C22, C23 : float
-        Kalker's creep coefficients for a/b [1].
-    nx, ny : int, optional
-        Number of cells per strip and of strips of the grid [1].
-    elliptic_bound : bool, optional
-        True: traction bound from the elliptical Hertz pressure; False: Kalker's parabolic pressure (module
-        docstring).
+    a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx, ny, elliptic_bound : float, int, bool
+        As in :func:`fastsim` (units there).
     """
     Fx, Fy, Mz, det = _fastsim_python(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx, ny, elliptic_bound, True)
     det.update(Fx=Fx, Fy=Fy, Mz=Mz)
     return det
 
 
+# twin of the compiled fastsim: kept in plain Python so that it can return the per-cell detail (fastsim_detail) and
+# serve the tests as a reference for the compiled kernel, while the hot path carries no detail bookkeeping
 def _fastsim_python(a, b, N, xi, eta, phi, mu, G, C11, C22, C23, nx, ny, elliptic_bound, detail):
     if not (a > 0.0 and b > 0.0 and N > 0.0):
         return 0.0, 0.0, 0.0, {}

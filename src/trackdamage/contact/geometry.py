@@ -263,10 +263,8 @@ def contact_points(pair: TrackPair, shift: float = 0.0, two_point_tol: float = 1
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
-    shift : float, optional
-        Lateral wheel shift toward the field side [m].
+    pair, shift : TrackPair, float
+        As in :func:`gap_function`.
     two_point_tol : float, optional
         Gap tolerance above the global minimum within which a local minimum counts as a contact point [m].
     n : int, optional
@@ -307,10 +305,8 @@ def contact_point(pair: TrackPair, shift: float = 0.0) -> ContactPoint:
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
-    shift : float, optional
-        Lateral wheel shift toward the field side [m].
+    pair, shift : TrackPair, float
+        As in :func:`gap_function`.
 
     Returns
     -------

@@ -162,12 +162,8 @@ def hertz_constant(A: float, B: float, E: float = 2.1e11, nu: float = 0.28) -> f
 
     Parameters
     ----------
-    A, B : float
-        Gap coefficients (half the combined principal curvatures) in the rolling and lateral directions [1/m].
-    E : float, optional
-        Young's modulus of wheel and rail steel [Pa].
-    nu : float, optional
-        Poisson's ratio [1], in [0, 0.5).
+    A, B, E, nu : float
+        As in :func:`hertz_contact` (units there).
 
     Returns
     -------

@@ -81,24 +81,12 @@ def nominal_contact(wheel: str = "S1002", rail: str = "60E2", inclination: float
 
     Parameters
     ----------
-    wheel : str, optional
-        Name of the built-in wheel profile.
-    rail : str, optional
-        Name of the built-in rail profile.
-    inclination : float, optional
-        Rail inclination as a slope [1].
-    gauge : float, optional
-        Track gauge [m].
-    wheel_radius : float, optional
-        Nominal rolling radius [m].
+    wheel, rail, inclination, gauge, wheel_radius, flange_back_spacing : str, str, float, float, float, float
+        As in :func:`trackdamage.contact.geometry.track_pair` (units there).
     load : float, optional
         Static wheel load [N].
-    E : float, optional
-        Young's modulus of wheel and rail steel [Pa].
-    nu : float, optional
-        Poisson's ratio [1], in [0, 0.5).
-    flange_back_spacing : float, optional
-        Distance between the flange backs [m].
+    E, nu : float, optional
+        As in :func:`trackdamage.contact.hertz.hertz_contact` (units there).
 
     Returns
     -------

@@ -377,32 +377,8 @@ def build_contact_table(wheel: str = "S1002", rail: str = "60E2", inclination: f
 
     Parameters
     ----------
-    wheel : str, optional
-        Name of the built-in wheel profile (e.g. ``"S1002"``).
-    rail : str, optional
-        Name of the built-in rail profile (e.g. ``"60E2"``).
-    inclination : float, optional
-        Rail inclination as a slope [1] (1/40 = 0.025).
-    gauge : float, optional
-        Track gauge, 14 mm below the rail top [m].
-    flange_back_spacing : float, optional
-        Distance between the flange backs of the wheelset [m].
-    wheel_radius : float, optional
-        Nominal rolling radius at the tape circle [m].
-    E : float, optional
-        Young's modulus of wheel and rail steel [Pa].
-    nu : float, optional
-        Poisson's ratio [1], in [0, 0.5).
-    s_min, s_max : float, optional
-        Range of the lateral shift s [m]; it must contain 0.
-    ds : float, optional
-        Step of the shift grid [m], in (0, 1 mm].
-    n_rail : int, optional
-        Number of rail-profile sample points searched for the gap minimum [1].
-    roll_max : float, optional
-        Largest relative roll [rad], in (0, 0.05].
-    n_roll : int, optional
-        Number of roll planes (odd) [1].
+    wheel, rail, inclination, gauge, flange_back_spacing, wheel_radius, E, nu, s_min, s_max, ds, n_rail, roll_max, n_roll
+        As in :func:`contact_table` (units there).
 
     Returns
     -------
