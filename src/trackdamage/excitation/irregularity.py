@@ -122,7 +122,7 @@ class TrackIrregularity:
         Parameters
         ----------
         s : float or array_like
-            Distance along the track [m].
+            As in :meth:`vertical_at`.
 
         Returns
         -------
@@ -183,10 +183,8 @@ def band_bin_power(psd: PsdFunction, n_points: int, dx_m: float, band_m) -> tupl
         One-sided PSD S(Ω), Ω in rad/m (m²/(rad/m) or rad²/(rad/m)).
     n_points : int
         Number of points of the period [1].
-    dx_m : float
-        Grid spacing [m].
-    band_m : tuple of float
-        Wavelength band (shortest, longest) [m].
+    dx_m, band_m : float, tuple of float
+        As in :func:`synthesis_period_points` (units there).
 
     Returns
     -------
@@ -255,16 +253,10 @@ def synthesise_profile(psd: PsdFunction, length_m: float, dx_m: float, band_m, r
 
     Parameters
     ----------
-    psd : PsdFunction
-        One-sided PSD S(Ω), Ω in rad/m.
+    psd, dx_m, band_m, rng : PsdFunction, float, tuple of float, numpy.random.Generator
+        As in :func:`synthesise_periodic_profile` (units there).
     length_m : float
         Profile length [m].
-    dx_m : float
-        Grid spacing [m].
-    band_m : tuple of float
-        Wavelength band (shortest, longest) [m].
-    rng : numpy.random.Generator
-        Source of the random phases.
 
     Returns
     -------
@@ -312,16 +304,8 @@ def irregularity_components(
 
     Parameters
     ----------
-    spec : str
-        ``"erri-low"``, ``"erri-high"``, ``"fra-1"`` .. ``"fra-6"``, ``"none"``, or the path of a CSV file.
-    length_m : float
-        Track length to cover from s = 0 [m].
-    seed : int, optional
-        Random seed.
-    dx_m : float, optional
-        Grid spacing [m].
-    band_m : tuple of float, optional
-        Wavelength band (shortest, longest) [m].
+    spec, length_m, seed, dx_m, band_m : str, float, int, float, tuple of float
+        As in :func:`make_irregularity` (units there; ``"none"`` and a CSV path are not accepted here).
 
     Returns
     -------

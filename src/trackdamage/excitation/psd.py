@@ -104,10 +104,8 @@ def erri_alignment_psd(omega, level: str = "low") -> np.ndarray:
 
     Parameters
     ----------
-    omega : float or array_like
-        Spatial angular frequency Ω [rad/m].
-    level : str, optional
-        Disturbance level, ``"low"`` or ``"high"``.
+    omega, level : float or array_like, str
+        As in :func:`erri_vertical_psd`.
 
     Returns
     -------
@@ -127,10 +125,8 @@ def erri_cross_level_psd(omega, level: str = "low") -> np.ndarray:
 
     Parameters
     ----------
-    omega : float or array_like
-        Spatial angular frequency Ω [rad/m].
-    level : str, optional
-        Disturbance level, ``"low"`` or ``"high"``.
+    omega, level : float or array_like, str
+        As in :func:`erri_vertical_psd`.
 
     Returns
     -------
@@ -151,10 +147,8 @@ def erri_gauge_psd(omega, level: str = "low") -> np.ndarray:
 
     Parameters
     ----------
-    omega : float or array_like
-        Spatial angular frequency Ω [rad/m].
-    level : str, optional
-        Disturbance level, ``"low"`` or ``"high"``.
+    omega, level : float or array_like, str
+        As in :func:`erri_vertical_psd`.
 
     Returns
     -------
@@ -218,10 +212,8 @@ def fra_alignment_psd(omega, track_class: int) -> np.ndarray:
 
     Parameters
     ----------
-    omega : float or array_like
-        Spatial angular frequency Ω [rad/m].
-    track_class : int
-        FRA track class, 1 to 6.
+    omega, track_class : float or array_like, int
+        As in :func:`fra_vertical_psd`.
 
     Returns
     -------
@@ -241,10 +233,8 @@ def fra_cross_level_psd(omega, track_class: int) -> np.ndarray:
 
     Parameters
     ----------
-    omega : float or array_like
-        Spatial angular frequency Ω [rad/m].
-    track_class : int
-        FRA track class, 1 to 6.
+    omega, track_class : float or array_like, int
+        As in :func:`fra_vertical_psd`.
 
     Returns
     -------
@@ -261,10 +251,8 @@ def fra_gauge_psd(omega, track_class: int) -> np.ndarray:
 
     Parameters
     ----------
-    omega : float or array_like
-        Spatial angular frequency Ω [rad/m].
-    track_class : int
-        FRA track class, 1 to 6.
+    omega, track_class : float or array_like, int
+        As in :func:`fra_vertical_psd`.
 
     Returns
     -------

@@ -114,12 +114,8 @@ def band_standard_deviation(signal, dx_m: float, band_m) -> float:
 
     Parameters
     ----------
-    signal : array_like
-        Uniformly sampled record (any unit, e.g. m).
-    dx_m : float
-        Grid spacing [m].
-    band_m : tuple of float
-        Wavelength band (λ_min, λ_max) [m].
+    signal, dx_m, band_m : array_like, float, tuple of float
+        As in :func:`band_pass` (units there).
 
     Returns
     -------
@@ -253,10 +249,8 @@ def quality_class(parameter: str, band: str, sd_m: float, speed_m_s: float) -> s
 
     Parameters
     ----------
-    parameter : str
-        ``"longitudinal_level"`` or ``"alignment"``.
-    band : str
-        Wavelength band name, e.g. ``"D1"``.
+    parameter, band : str
+        As in :func:`quality_class_row`.
     sd_m : float
         Standard deviation of the parameter in the band [m].
     speed_m_s : float
