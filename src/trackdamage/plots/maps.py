@@ -200,24 +200,8 @@ def rmse_map_figure(
 
     Parameters
     ----------
-    model : Kriging
-        A fitted surrogate on flat length [mm] and speed [km/h].
-    samples : pandas.DataFrame or None
-        Training samples drawn as dots (flat length in mm, speed in km/h).
-    index_name : str
-        Name of the predicted index.
-    flat_range, speed_range : tuple of float, optional
-        Box of the map: flat length [mm] and speed [km/h]; default the model's training box.
-    n : int, optional
-        Grid points per axis.
-    levels : int, optional
-        Number of contour levels.
-    title : str, optional
-        Figure title.
-    sample_label : str, optional
-        Legend label of the samples.
-    figsize : tuple of float, optional
-        Figure size [inch].
+    model, samples, index_name, flat_range, speed_range, n, levels, title, sample_label, figsize
+        As in :func:`index_map_figure` (units there); the default title names the Eq. (13) RMSE or the mean surface.
 
     Returns
     -------
