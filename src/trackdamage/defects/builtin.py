@@ -134,7 +134,7 @@ class PolygonDefect:
         Parameters
         ----------
         phi : float or array_like
-            Wheel angle [rad].
+            As in :meth:`FlatDefect.radius_deviation`.
 
         Returns
         -------

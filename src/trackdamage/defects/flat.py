@@ -112,12 +112,8 @@ def flat_half_angle(length: float, wheel_radius: float, shape: str = "haversine"
 
     Parameters
     ----------
-    length : float
-        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
-    wheel_radius : float
-        Nominal wheel radius R [m].
-    shape : str, optional
-        Flat shape, ``"haversine"`` or ``"chord"``.
+    length, wheel_radius, shape : float, float, str
+        As in :func:`flat_depth` (units there).
 
     Returns
     -------
@@ -155,12 +151,8 @@ def radius_deviation(x, length: float, wheel_radius: float, shape: str = "havers
     ----------
     x : float or array_like
         Arc length from the start of the flat [m].
-    length : float
-        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
-    wheel_radius : float
-        Nominal wheel radius R [m].
-    shape : str, optional
-        Flat shape, ``"haversine"`` or ``"chord"``.
+    length, wheel_radius, shape : float, float, str
+        As in :func:`flat_depth` (units there).
 
     Returns
     -------
@@ -186,12 +178,8 @@ def centre_height_support(phi, length: float, wheel_radius: float, shape: str, n
     ----------
     phi : float or array_like
         Wheel rotation angle φ, 0 with the flat's middle at the bottom [rad].
-    length : float
-        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
-    wheel_radius : float
-        Nominal wheel radius R [m].
-    shape : str
-        Flat shape, ``"haversine"`` or ``"chord"``.
+    length, wheel_radius, shape : float, float, str
+        As in :func:`flat_depth` (units there); ``shape`` is required here.
     n_profile : int, optional
         Number of profile samples spanning the flat [1].
 
@@ -299,7 +287,7 @@ class WheelFlat:
         Parameters
         ----------
         rolled : float or array_like
-            Rolled distance of the wheel [m].
+            As in :meth:`drop_at`.
 
         Returns
         -------
@@ -319,7 +307,7 @@ class WheelFlat:
         Parameters
         ----------
         rolled : float or array_like
-            Rolled distance of the wheel [m].
+            As in :meth:`drop_at`.
 
         Returns
         -------

@@ -87,14 +87,8 @@ def jenkins_p2(
 
     Parameters
     ----------
-    static_load : float
-        Static wheel load P0 [N].
-    dip_angle : float
-        Total dip angle 2α [rad].
-    speed : float
-        Vehicle speed V [m/s].
-    unsprung_mass : float
-        Unsprung mass per wheel m_u [kg].
+    static_load, dip_angle, speed, unsprung_mass : float
+        As in :func:`jenkins_p1` (units there).
     track_stiffness : float, optional
         Equivalent track stiffness per rail k_t [N/m].
     track_damping : float, optional
@@ -131,12 +125,8 @@ def equivalent_dip_angle(length: float, wheel_radius: float, shape: str = "haver
 
     Parameters
     ----------
-    length : float
-        Flat length L (arc length for the haversine flat, chord length for the chord flat) [m].
-    wheel_radius : float
-        Nominal wheel radius R [m].
-    shape : str, optional
-        Flat shape, ``"haversine"`` or ``"chord"``.
+    length, wheel_radius, shape : float, float, str
+        As in :func:`trackdamage.defects.flat.flat_depth` (units there).
 
     Returns
     -------
