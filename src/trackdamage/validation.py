@@ -36,10 +36,8 @@ def positive(name: str, value: float) -> float:
 
     Parameters
     ----------
-    name : str
-        Name of the value for the error message.
-    value : float
-        The value to check (any unit).
+    name, value : str, float
+        As in :func:`finite`.
 
     Returns
     -------
@@ -56,10 +54,8 @@ def non_negative(name: str, value: float) -> float:
 
     Parameters
     ----------
-    name : str
-        Name of the value for the error message.
-    value : float
-        The value to check (any unit).
+    name, value : str, float
+        As in :func:`finite`.
 
     Returns
     -------
