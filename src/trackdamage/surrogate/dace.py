@@ -93,7 +93,7 @@ def regpoly1(S: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     S : numpy.ndarray
-        (m, n) sites, normalised inputs [1].
+        As in :func:`regpoly0`.
     """
     S = np.atleast_2d(S)
     return np.hstack([np.ones((S.shape[0], 1)), S])
@@ -105,7 +105,7 @@ def regpoly2(S: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     S : numpy.ndarray
-        (m, n) sites, normalised inputs [1].
+        As in :func:`regpoly0`.
     """
     S = np.atleast_2d(S)
     m, n = S.shape
@@ -165,10 +165,8 @@ def correxp(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    theta : numpy.ndarray
-        (n,) correlation parameters θ_j, for normalised inputs [1].
-    d : numpy.ndarray
-        (k, n) differences between normalised sites [1].
+    theta, d : numpy.ndarray
+        As in :func:`corrgauss`.
     """
     theta = _theta_row(theta, d.shape[1])
     return np.exp(-np.sum(theta * np.abs(d), axis=1))
@@ -182,10 +180,8 @@ def corrmatern32(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    theta : numpy.ndarray
-        (n,) correlation parameters θ_j, for normalised inputs [1].
-    d : numpy.ndarray
-        (k, n) differences between normalised sites [1].
+    theta, d : numpy.ndarray
+        As in :func:`corrgauss`.
     """
     theta = _theta_row(theta, d.shape[1])
     h = np.sqrt(3.0 * np.sum(theta * d**2, axis=1))
@@ -200,10 +196,8 @@ def corrmatern52(theta: np.ndarray, d: np.ndarray) -> np.ndarray:
 
     Parameters
     ----------
-    theta : numpy.ndarray
-        (n,) correlation parameters θ_j, for normalised inputs [1].
-    d : numpy.ndarray
-        (k, n) differences between normalised sites [1].
+    theta, d : numpy.ndarray
+        As in :func:`corrgauss`.
     """
     theta = _theta_row(theta, d.shape[1])
     h2 = 5.0 * np.sum(theta * d**2, axis=1)

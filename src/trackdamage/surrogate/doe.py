@@ -188,10 +188,8 @@ def uniform_design(n: int, bounds: Mapping[str, tuple[float, float]], seed: int 
     ----------
     n : int
         Number of runs.
-    bounds : Mapping of str to tuple of float
-        Factor name -> (low, high), in the factor's own unit (e.g. mm, km/h).
-    seed : int, optional
-        Random seed.
+    bounds, seed : Mapping of str to tuple of float, int
+        As in :func:`latin_hypercube` (units there).
 
     Returns
     -------
