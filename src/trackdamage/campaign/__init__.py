@@ -6,6 +6,23 @@ pool or on a Dask cluster.
 >>> result = run_campaign(cfg, "out/paper-grid", executor="process")       # doctest: +SKIP
 
 See :mod:`trackdamage.campaign.runner` for the layout of a campaign directory.
+
+Parameters shared by the functions of this package (described here once; a function's ``Parameters`` section names
+them in one grouped entry and documents only its own):
+
+* ``cfg`` (:class:`CampaignConfig`): the validated campaign configuration.
+* ``directory`` (str or pathlib.Path): the campaign folder.
+* ``store`` (:class:`RunStore`): the campaign's run store.
+* ``plan`` (list of :class:`PlannedRun`): the campaign's planned runs, in plan order.
+* ``table`` (pandas.DataFrame): the campaign table, one row per design point (summary keys in their schema units).
+* ``engine_version`` (str): version string of the engine (part of every run id).
+* ``executor`` (str): ``"serial"``, ``"process"`` or ``"dask"``.
+* ``workers`` (int): number of worker processes.
+* ``scheduler`` (str or None): address of a dask scheduler.
+* ``run_fn`` (callable or None): run function ``config dict -> summary dict``; default (None) the engine.
+* ``client`` (dask.distributed.Client or None): an existing dask client.
+* ``retry_failed`` (bool): run failed runs again.
+* ``progress`` (bool or None): draw the progress line (None: on a terminal).
 """
 
 from .config import CampaignConfig, DesignSpec, SurrogateSpec, VarySpec, load_campaign

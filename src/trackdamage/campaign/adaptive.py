@@ -212,30 +212,10 @@ def run_adaptive(
 
     Parameters
     ----------
-    cfg : CampaignConfig
-        The validated campaign configuration.
-    directory : pathlib.Path
-        The campaign folder.
-    store : RunStore
-        The campaign's run store.
-    executor : str
-        ``"serial"``, ``"process"`` or ``"dask"``.
-    workers : int
-        Number of worker processes.
-    scheduler : str or None
-        Address of a dask scheduler.
-    run_fn : callable or None
-        Run function ``config dict -> summary dict``; default the engine.
-    engine_version : str
-        Version string of the engine (part of every run id).
-    retry_failed : bool
-        Run failed runs again.
+    cfg, directory, store, executor, workers, scheduler, run_fn, engine_version, retry_failed, progress, client
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     report : bool
         Write the report at the end.
-    progress : bool or None
-        Draw the progress line (None: on a terminal).
-    client : dask.distributed.Client or None
-        An existing dask client.
     t0 : float
         Start time of the campaign (``time.time()``) [s].
 

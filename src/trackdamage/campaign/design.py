@@ -181,10 +181,8 @@ def plan_runs(cfg: CampaignConfig, engine_version: str, points: list[dict[str, A
 
     Parameters
     ----------
-    cfg : CampaignConfig
-        The validated campaign configuration.
-    engine_version : str
-        Version string of the engine (part of every run id).
+    cfg, engine_version
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     points : list of dict, optional
         Design points; default :func:`design_points`.
 

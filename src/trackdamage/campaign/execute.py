@@ -81,20 +81,10 @@ def dispatch(
     ----------
     tasks : list of dict
         The tasks (:func:`task_of`).
-    store : RunStore
-        The campaign's run store.
-    executor : str
-        ``"serial"``, ``"process"`` or ``"dask"``.
-    workers : int
-        Number of worker processes.
-    scheduler : str or None
-        Address of a dask scheduler.
-    run_fn : callable or None
-        Run function ``config dict -> summary dict``; default the engine.
+    store, executor, workers, scheduler, run_fn, client
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     progress : Progress
         The progress line.
-    client : dask.distributed.Client, optional
-        An existing dask client.
 
     Returns
     -------
@@ -145,30 +135,8 @@ def execute_plan(
 
     Parameters
     ----------
-    plan : list of PlannedRun
-        The campaign's planned runs, in plan order.
-    store : RunStore
-        The campaign's run store.
-    engine_version : str
-        Version string of the engine (part of every run id).
-    executor : str
-        ``"serial"``, ``"process"`` or ``"dask"``.
-    workers : int
-        Number of worker processes.
-    scheduler : str or None
-        Address of a dask scheduler.
-    run_fn : callable or None
-        Run function ``config dict -> summary dict``; default the engine.
-    retry_failed : bool
-        Run failed runs again.
-    progress : bool or None
-        Draw the progress line (None: on a terminal).
-    client : dask.distributed.Client or None
-        An existing dask client.
-    directory : pathlib.Path
-        The campaign folder.
-    cfg : CampaignConfig
-        The validated campaign configuration.
+    plan, store, engine_version, executor, workers, scheduler, run_fn, retry_failed, progress, client, directory, cfg
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
 
     Returns
     -------
@@ -226,16 +194,8 @@ def finish(
 
     Parameters
     ----------
-    cfg : CampaignConfig
-        The validated campaign configuration.
-    directory : pathlib.Path
-        The campaign folder.
-    store : RunStore
-        The campaign's run store.
-    plan : list of PlannedRun
-        The campaign's planned runs, in plan order.
-    engine_version : str
-        Version string of the engine (part of every run id).
+    cfg, directory, store, plan, engine_version
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     n_computed : int
         Runs computed in this session.
     t0 : float

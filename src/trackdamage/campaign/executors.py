@@ -223,12 +223,8 @@ def run_process_pool(
 
     Parameters
     ----------
-    tasks : list of dict
-        The tasks.
-    store_dir : str
-        The run store folder.
-    run_fn : callable or None
-        Run function; default :func:`engine_run`.
+    tasks, store_dir, run_fn : list of dict, str, callable or None
+        As in :func:`run_serial`.
     workers : int
         Number of processes.
 
@@ -311,12 +307,8 @@ def run_dask(
 
     Parameters
     ----------
-    tasks : list of dict
-        The tasks.
-    store_dir : str
-        The run store folder.
-    run_fn : callable or None
-        Run function; default :func:`engine_run`.
+    tasks, store_dir, run_fn : list of dict, str, callable or None
+        As in :func:`run_serial`.
     scheduler : str, optional
         Address of a dask scheduler.
     workers : int, optional

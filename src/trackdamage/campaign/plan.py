@@ -68,14 +68,8 @@ def write_plan(directory: Path, cfg: CampaignConfig, plan: list[PlannedRun], eng
 
     Parameters
     ----------
-    directory : pathlib.Path
-        The campaign folder.
-    cfg : CampaignConfig
-        The validated campaign configuration.
-    plan : list of PlannedRun
-        The campaign's planned runs, in plan order.
-    engine_version : str
-        Version string of the engine (part of every run id).
+    directory, cfg, plan, engine_version
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     """
     ident = campaign_identity(cfg)
     write_json_atomic(

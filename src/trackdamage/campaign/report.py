@@ -30,12 +30,8 @@ def table_with_indices(table: pd.DataFrame, cfg: CampaignConfig, engine_version:
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        The campaign table, one row per design point (summary keys in their schema units).
-    cfg : CampaignConfig
-        The validated campaign configuration.
-    engine_version : str
-        Version string of the engine (part of every run id).
+    table, cfg, engine_version
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
 
     Returns
     -------
@@ -228,12 +224,10 @@ def headline(table: pd.DataFrame, models: dict[str, Any], cfg: CampaignConfig) -
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        The campaign table, one row per design point (summary keys in their schema units).
+    table, cfg
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     models : dict
         Fitted surrogate per index.
-    cfg : CampaignConfig
-        The validated campaign configuration.
 
     Returns
     -------
@@ -289,14 +283,8 @@ def make_report(
 
     Parameters
     ----------
-    cfg : CampaignConfig
-        The validated campaign configuration.
-    directory : str or pathlib.Path
-        The campaign folder.
-    table : pandas.DataFrame
-        The campaign table, one row per design point (summary keys in their schema units).
-    engine_version : str
-        Version string of the engine (part of every run id).
+    cfg, directory, table, engine_version
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     extra : dict, optional
         Extra entries of summary.json.
     runs : pandas.DataFrame, optional

@@ -216,12 +216,8 @@ def claim_directory(directory: Path, cfg: CampaignConfig, engine_version: str, *
 
     Parameters
     ----------
-    directory : pathlib.Path
-        The campaign folder.
-    cfg : CampaignConfig
-        The validated campaign configuration.
-    engine_version : str
-        Version string of the engine (part of every run id).
+    directory, cfg, engine_version
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     force : bool, optional
         Take over a folder of another campaign (its files archived).
     source : str, optional
@@ -309,28 +305,16 @@ def run_campaign(
 
     Parameters
     ----------
-    cfg : CampaignConfig
-        The validated campaign configuration.
+    cfg, executor, scheduler, run_fn, retry_failed, progress, client
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`; all but ``cfg`` optional.
     out_dir : str or pathlib.Path
         The campaign folder.
-    executor : str, optional
-        ``"serial"``, ``"process"`` or ``"dask"``.
     workers : int, optional
         Number of worker processes; default every core.
-    scheduler : str, optional
-        Address of a dask scheduler.
-    run_fn : callable, optional
-        Run function ``config dict -> summary dict``; default the engine.
     engine_version : str, optional
         Engine version; default the package's.
-    retry_failed : bool, optional
-        Run failed runs again.
     report : bool, optional
         Write the report.
-    progress : bool, optional
-        Draw the progress line (None: on a terminal).
-    client : dask.distributed.Client, optional
-        An existing dask client.
     force : bool, optional
         Run in a folder of another campaign (its files archived).
     source : str, optional

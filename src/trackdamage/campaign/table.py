@@ -44,10 +44,8 @@ def build_table(plan: list[PlannedRun], store: RunStore, axes: tuple[str, ...]) 
 
     Parameters
     ----------
-    plan : list of PlannedRun
-        The campaign's planned runs, in plan order.
-    store : RunStore
-        The campaign's run store.
+    plan, store
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     axes : tuple of str
         The design axes (columns).
 
@@ -99,12 +97,8 @@ def campaign_tables(plan: list[PlannedRun], store: RunStore, cfg) -> tuple[pd.Da
 
     Parameters
     ----------
-    plan : list of PlannedRun
-        The campaign's planned runs, in plan order.
-    store : RunStore
-        The campaign's run store.
-    cfg : CampaignConfig
-        The validated campaign configuration.
+    plan, store, cfg
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
 
     Returns
     -------
@@ -254,10 +248,8 @@ def write_table(table: pd.DataFrame, directory: str | Path, *, axes: tuple[str, 
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        The campaign table, one row per design point (summary keys in their schema units).
-    directory : str or pathlib.Path
-        The campaign folder.
+    table, directory
+        Shared campaign parameters, described once in :mod:`trackdamage.campaign`.
     axes : tuple of str, optional
         The design axes.
     grid : bool, optional
@@ -524,10 +516,8 @@ def add_index_uncertainty(table: pd.DataFrame, baseline_run_id: str) -> pd.DataF
 
     Parameters
     ----------
-    table : pandas.DataFrame
-        The campaign table, one row per design point (summary keys in their schema units).
-    baseline_run_id : str
-        Run id of the baseline run.
+    table, baseline_run_id : pandas.DataFrame, str
+        As in :func:`add_indices`.
 
     Returns
     -------
