@@ -246,14 +246,8 @@ def grid_cell(x0, dx, n, x):
 
     Parameters
     ----------
-    x0 : float
-        Abscissa of the first point (unit of x, e.g. m).
-    dx : float
-        Grid step (unit of x).
-    n : int
-        Number of points.
-    x : float
-        Abscissa of the look-up.
+    x0, dx, n, x : float, float, int, float
+        As in :func:`interp_uniform`.
 
     Returns
     -------
@@ -376,16 +370,10 @@ def interp_periodic(arr, x0, dx, n, period, x):
     ----------
     arr : numpy.ndarray
         Values over one period (any unit).
-    x0 : float
-        Abscissa of the first point (unit of x, e.g. m).
-    dx : float
-        Grid step (unit of x).
-    n : int
-        Number of points.
+    x0, dx, n, x : float, float, int, float
+        As in :func:`interp_uniform`.
     period : float
         Period (unit of x).
-    x : float
-        Abscissa of the look-up.
 
     Returns
     -------
@@ -433,16 +421,8 @@ def wheel_defect(w, t, spin, P, IP, WI, WF, dtab):
         Time [s].
     spin : float
         Spin coordinate of the wheelset [rad].
-    P : numpy.ndarray
-        Float slots of the variant (SI units, :mod:`trackdamage.solver.slots`).
-    IP : numpy.ndarray
-        Int slots of the variant.
-    WI : numpy.ndarray
-        Int per-wheel slots.
-    WF : numpy.ndarray
-        Float per-wheel slots (SI units).
-    dtab : numpy.ndarray
-        Wheel-centre drop tables [m].
+    P, IP, WI, WF, dtab
+        Model arrays (shapes and units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
 
     Returns
     -------

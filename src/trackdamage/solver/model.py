@@ -102,10 +102,8 @@ class Model:
 
         Parameters
         ----------
-        w : int
-            Wheel index.
-        name : str
-            Slot name.
+        w, name : int, str
+            As in :meth:`wheel_int`.
 
         Returns
         -------

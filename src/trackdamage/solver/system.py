@@ -280,10 +280,8 @@ def damping_matrix(arr: ElementArrays, ndof: int) -> np.ndarray:
 
     Parameters
     ----------
-    arr : ElementArrays
-        The packed force elements.
-    ndof : int
-        Number of DOFs.
+    arr, ndof : ElementArrays, int
+        As in :func:`stiffness_matrix`.
 
     Returns
     -------

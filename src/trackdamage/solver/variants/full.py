@@ -232,10 +232,8 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
 
     Parameters
     ----------
-    q : numpy.ndarray
-        Generalised coordinates (ndof,) [m or rad].
-    v : numpy.ndarray
-        Generalised velocities (ndof,) [m/s or rad/s].
+    q, v : numpy.ndarray
+        As in :func:`trackdamage.solver.kernel_common.element_forces`.
     t : float
         Time [s].
     P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
@@ -564,20 +562,8 @@ def exit_cause(model, q, v, t, history, dt, pure_python=False) -> str:
 
     Parameters
     ----------
-    model : Model
-        A model of the ``full`` variant.
-    q : numpy.ndarray
-        Generalised coordinates [m or rad].
-    v : numpy.ndarray
-        Generalised velocities [m/s or rad/s].
-    t : float
-        Time [s].
-    history : numpy.ndarray or None
-        Per-step wheel forces Q, Y up to the previous step [N].
-    dt : float
-        Time step [s].
-    pure_python : bool, optional
-        Use the pure-Python twin of the kernel.
+    model, q, v, t, history, dt, pure_python
+        As in :func:`trackdamage.solver.variants.full_diagnostics.table_exit_cause` (units there).
 
     Returns
     -------

@@ -80,14 +80,8 @@ def table_exit_cause(model, q: np.ndarray, v: np.ndarray, t: float, history: np.
 
     Parameters
     ----------
-    model : Model
-        A model of the ``full`` variant.
-    q : numpy.ndarray
-        Generalised coordinates [m or rad].
-    v : numpy.ndarray
-        Generalised velocities [m/s or rad/s].
-    t : float
-        Time [s].
+    model, q, v, t : Model, numpy.ndarray, numpy.ndarray, float
+        As in :func:`wheel_outputs` (units there).
     history : numpy.ndarray, optional
         Per-step wheel forces Q, Y up to the previous step [N].
     dt : float, optional

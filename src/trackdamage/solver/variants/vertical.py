@@ -123,10 +123,8 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
 
     Parameters
     ----------
-    q : numpy.ndarray
-        Generalised coordinates (ndof,) [m or rad].
-    v : numpy.ndarray
-        Generalised velocities (ndof,) [m/s or rad/s].
+    q, v : numpy.ndarray
+        As in :func:`trackdamage.solver.kernel_common.element_forces`.
     t : float
         Time [s].
     P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
