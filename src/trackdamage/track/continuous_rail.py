@@ -70,10 +70,8 @@ def beam_point_stiffness(bending_stiffness: float, foundation_modulus: float) ->
 
     Parameters
     ----------
-    bending_stiffness : float
-        Bending stiffness EI of the beam [N m²].
-    foundation_modulus : float
-        Winkler foundation modulus k [N/m²].
+    bending_stiffness, foundation_modulus : float
+        As in :func:`winkler_beta`.
 
     Returns
     -------

@@ -70,7 +70,7 @@ class TrackLayout:
         Parameters
         ----------
         s : numpy.ndarray
-            Track positions [m].
+            As in :meth:`TrackLayout.curvature`.
 
         Returns
         -------
@@ -85,7 +85,7 @@ class TrackLayout:
         Parameters
         ----------
         s : numpy.ndarray
-            Track positions [m].
+            As in :meth:`TrackLayout.curvature`.
 
         Returns
         -------
@@ -136,10 +136,8 @@ class StraightTrack(TrackLayout):
 
         Parameters
         ----------
-        length : float
-            Length of track to cover from s = 0 [m].
-        ds : float
-            Sampling step along the track [m].
+        length, ds : float
+            As in :meth:`TrackLayout.tables`.
 
         Returns
         -------
