@@ -25,12 +25,8 @@ def summarize(h, ctx, wall_s):
 
     Parameters
     ----------
-    h : Histories
-        The recorded histories of the run (SI units).
-    ctx : RunContext
-        The run's context (configuration, time step [s], wheel geometry [m]).
-    wall_s : float
-        Wall-clock time of the run [s].
+    h, ctx, wall_s : Histories, RunContext, float
+        As in :func:`trackdamage.postprocess.summary.summarize` (units there).
     """
     from .summary import summarize as _summarize
 
@@ -42,12 +38,8 @@ def to_dataset(h, ctx, summary):
 
     Parameters
     ----------
-    h : Histories
-        The recorded histories of the run (SI units).
-    ctx : RunContext
-        The run's context.
-    summary : dict
-        The run summary of :func:`summarize`.
+    h, ctx, summary : Histories, RunContext, dict
+        As in :func:`trackdamage.postprocess.dataset.to_dataset` (units there).
     """
     from .dataset import to_dataset as _to_dataset
 

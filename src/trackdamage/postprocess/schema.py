@@ -339,7 +339,7 @@ class RunSummary:
         Parameters
         ----------
         key : str
-            A summary key (e.g. ``"Q_max"``).
+            As in :func:`unit`.
 
         Returns
         -------
@@ -353,7 +353,7 @@ class RunSummary:
         Parameters
         ----------
         key : str
-            A summary key (e.g. ``"Q_max"``).
+            As in :func:`entry`.
 
         Returns
         -------

@@ -67,12 +67,8 @@ def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
 
     Parameters
     ----------
-    h : Histories
-        The recorded histories of the run (SI units).
-    ctx : RunContext
-        The run's context (configuration, time step [s], wheel geometry [m]).
-    wall_s : float
-        Wall-clock time of the run [s].
+    h, ctx, wall_s : Histories, RunContext, float
+        As in :func:`summarize` (units there).
 
     Returns
     -------
@@ -104,12 +100,8 @@ def vertical_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict
 
     Parameters
     ----------
-    h : Histories
-        The recorded histories of the run (SI units).
-    ctx : RunContext
-        The run's context (configuration, time step [s], wheel geometry [m]).
-    wall_s : float
-        Wall-clock time of the run [s].
+    h, ctx, wall_s : Histories, RunContext, float
+        As in :func:`summarize` (units there).
 
     Returns
     -------
