@@ -169,10 +169,8 @@ def model_size(config, model: str | None = None) -> tuple[int, int]:
 
     Parameters
     ----------
-    config : RunConfig
-        The run configuration.
-    model : str, optional
-        ``"full"`` or ``"vertical"``; default ``config.model``.
+    config, model : RunConfig, str
+        As in :func:`trackdamage.simulation.run_summary`.
 
     Returns
     -------
