@@ -219,12 +219,8 @@ def read_profile(path, kind: str | None = None, unit: str = "mm") -> Profile:
 
     Parameters
     ----------
-    path : str or os.PathLike
-        The profile file.
-    kind : str, optional
-        ``"wheel"`` or ``"rail"``; default from the file.
-    unit : str, optional
-        Unit of a two-column file, ``"mm"`` or ``"m"``.
+    path, kind, unit : str or os.PathLike, str, str
+        As in :func:`read_two_column`; ``unit`` applies to a two-column file only.
 
     Returns
     -------
