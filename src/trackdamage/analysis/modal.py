@@ -212,10 +212,8 @@ def spin_coefficient(model, q0: np.ndarray, table, nu: float) -> float:
 
     Parameters
     ----------
-    model : Model
-        An engine II model.
-    q0 : numpy.ndarray
-        Static equilibrium coordinates [m or rad].
+    model, q0 : Model, numpy.ndarray
+        As in :func:`linearise` (units there).
     table : ContactTable
         The contact table (ellipse semi-axes per unit load, m/N^(1/3)).
     nu : float
