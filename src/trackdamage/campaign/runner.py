@@ -315,10 +315,8 @@ def run_campaign(
         Engine version; default the package's.
     report : bool, optional
         Write the report.
-    force : bool, optional
-        Run in a folder of another campaign (its files archived).
-    source : str, optional
-        Where the configuration came from, for the messages.
+    force, source : bool, str, optional
+        As in :func:`claim_directory`.
 
     Returns
     -------
