@@ -213,15 +213,13 @@ def evaluate(rhs, q, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_
 
     Parameters
     ----------
-    rhs : numba FunctionType
-        The variant's compiled right-hand side (signature :data:`RHS_SIGNATURE`).
+    rhs, hold : numba FunctionType, numpy.ndarray
+        As in :func:`run_chunk`.
     q : numpy.ndarray
         Generalised coordinates (ndof,) [m or rad].
     P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
         The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
         units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
-    hold : numpy.ndarray
-        Creep forces held between RK stages [N, N m].
     out : numpy.ndarray
         (ndof,) generalised accelerations, written in place [m/s² or rad/s²].
     wout : numpy.ndarray
@@ -245,17 +243,13 @@ def static_jacobian(rhs, q, h, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, e
 
     Parameters
     ----------
-    rhs : numba FunctionType
-        The variant's compiled right-hand side (signature :data:`RHS_SIGNATURE`).
-    q : numpy.ndarray
-        Generalised coordinates (ndof,) [m or rad].
+    rhs, q, hold : numba FunctionType, numpy.ndarray, numpy.ndarray
+        As in :func:`evaluate` (units there).
     h : float
         Finite-difference step [m or rad].
     P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
         The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
         units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
-    hold : numpy.ndarray
-        Creep forces held between RK stages [N, N m].
     J : numpy.ndarray
         (ndof, ndof) Jacobian of the static residual, written in place [N/m, N/rad, N m/m or N m/rad].
     wout : numpy.ndarray

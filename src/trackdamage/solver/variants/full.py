@@ -236,19 +236,9 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         As in :func:`trackdamage.solver.kernel_common.element_forces`.
     t : float
         Time [s].
-    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr, dtab, tab, AI, AF
         The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
-        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
-    irr : numpy.ndarray
-        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
-    dtab : numpy.ndarray
-        Wheel-centre drop tables of the defects [m].
-    tab : numpy.ndarray
-        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
-    AI : numpy.ndarray
-        Auxiliary int64 per-body table of the variant.
-    AF : numpy.ndarray
-        Auxiliary float per-body table of the variant.
+        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`, where ``irr`` is ``layout``).
     hold : numpy.ndarray
         Creep forces held between RK stages [N, N m].
     acc : numpy.ndarray

@@ -123,21 +123,10 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
 
     Parameters
     ----------
-    q, v : numpy.ndarray
-        As in :func:`trackdamage.solver.kernel_common.element_forces`.
-    t : float
-        Time [s].
-    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
-        The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
-        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
-    hold : numpy.ndarray
-        Creep forces held between RK stages [N, N m].
-    acc : numpy.ndarray
-        (ndof,) generalised accelerations, written in place [m/s² or rad/s²].
-    wout : numpy.ndarray
-        (nw, n_outputs) per-wheel outputs (O_*), written in place (SI units).
-    use_hold : bool
-        Use the creep forces in ``hold`` instead of the creep law.
+    q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+        As in the full variant's right-hand side (:mod:`trackdamage.solver.variants.full`, ``_rhs``; units there).
+    acc, wout, hold, use_hold
+        As there too (the same :data:`trackdamage.solver.stepper.RHS_SIGNATURE`).
 
     Returns
     -------
