@@ -167,12 +167,10 @@ def contact_point_at(pair: TrackPair, u: float, shift: float) -> ContactPoint:
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
+    pair, shift : TrackPair, float
+        As in :func:`vertical_gap` (units there).
     u : float
         Upright rail-head coordinate of the contact point [m].
-    shift : float
-        Lateral wheel shift toward the field side [m].
 
     Returns
     -------
@@ -220,14 +218,12 @@ def refine_gap_minimum(pair: TrackPair, u0: float, du: float, shift: float) -> t
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
+    pair, shift : TrackPair, float
+        As in :func:`vertical_gap` (units there).
     u0 : float
         Rail-head coordinate of the sampled minimum [m].
     du : float
         Grid step of the sampling [m].
-    shift : float
-        Lateral wheel shift toward the field side [m].
 
     Returns
     -------
