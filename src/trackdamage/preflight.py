@@ -260,12 +260,8 @@ def check_steps(distance_m: float, speed_kmh: float, dt_ms: float, limit: float 
 
     Parameters
     ----------
-    distance_m : float
-        Distance run [m].
-    speed_kmh : float
-        Vehicle speed [km/h].
-    dt_ms : float
-        Time step [ms].
+    distance_m, speed_kmh, dt_ms : float
+        As in :func:`n_steps` (units there).
     limit : float, optional
         Step limit; default :func:`max_steps`.
     option : str, optional
@@ -293,14 +289,12 @@ def check_run(config, max_steps_: float | None = None, max_memory_gb: float | No
 
     Parameters
     ----------
-    config : RunConfig
-        The run configuration.
+    config, model : RunConfig, str
+        As in :func:`trackdamage.simulation.run_summary`.
     max_steps_ : float, optional
         Step limit.
     max_memory_gb : float, optional
         Memory limit [GB].
-    model : str, optional
-        ``"full"`` or ``"vertical"``; default ``config.model``.
 
     Returns
     -------
