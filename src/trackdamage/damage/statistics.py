@@ -127,12 +127,10 @@ def rotation_values(t, x, period: float, reducer: str = "mean") -> np.ndarray:
 
     Parameters
     ----------
-    t : array_like
-        Sample times, strictly increasing [s].
+    t, period : array_like, float
+        As in :func:`trackdamage.damage.peaks.rotation_peaks` (units there).
     x : array_like
         Samples, same length as ``t`` (any unit).
-    period : float
-        Wheel rotation period [s].
     reducer : str, optional
         ``"mean"``, ``"max"`` or ``"median"``.
 

@@ -227,12 +227,10 @@ def lateral_force_values(t, Qw, Yw, period: float, Y_qst: float, ctx: RunContext
 
     Parameters
     ----------
-    t : ndarray
-        Step times of the evaluation window (s).
+    t, period : ndarray, float
+        As in :func:`peak_force_damage` (units there).
     Qw, Yw : ndarray
         Vertical and lateral force of the evaluated wheel (N).
-    period : float
-        Wheel revolution period (s).
     Y_qst : float
         Quasi-static lateral force of the wheel (N).
     ctx : RunContext
@@ -264,14 +262,12 @@ def wear_and_rcf(t, tg, tgns, period: float) -> dict:
 
     Parameters
     ----------
-    t : ndarray
-        Step times of the evaluation window (s).
+    t, period : ndarray, float
+        As in :func:`peak_force_damage` (units there).
     tg : ndarray
         Wear number of the evaluated wheel (J/m).
     tgns : ndarray or None
         The wear number without the spin term (J/m); None for the vertical model (no ``nospin`` keys).
-    period : float
-        Wheel revolution period (s).
 
     Returns
     -------
