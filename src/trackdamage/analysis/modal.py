@@ -534,10 +534,8 @@ def linear_critical_speed(lo_kmh: float = 10.0, hi_kmh: float = 800.0, tol_kmh: 
     ----------
     lo_kmh, hi_kmh : float, optional
         Speed interval searched [km/h].
-    tol_kmh : float, optional
-        Bisection tolerance [km/h].
-    n_scan : int, optional
-        Number of scan intervals.
+    tol_kmh, n_scan : float, int, optional
+        As in :func:`trackdamage.analysis.stability.critical_speed`.
     config : RunConfig, optional
         Chooses the vehicle and track parameter sets (default: the paper's).
     modal : ModalModel, optional
