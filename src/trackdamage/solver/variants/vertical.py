@@ -32,6 +32,8 @@ import numpy as np
 from ..kernel_common import kernel_toolkit
 from ..slots import COMMON_FLOATS, COMMON_INTS, COMMON_WHEEL_FLOATS, COMMON_WHEEL_INTS, table
 
+# twin of full.py's preamble: kept per module because numba resolves a kernel's callees from its own module's
+# globals, and solver.reference re-executes this file with __TRACKDAMAGE_PURE_PYTHON__ set for the pure-Python twin
 PURE = bool(globals().get("__TRACKDAMAGE_PURE_PYTHON__", False))
 
 jit, fastsim, _common = kernel_toolkit(PURE, __file__)
