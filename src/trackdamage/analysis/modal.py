@@ -212,10 +212,8 @@ def spin_coefficient(model, q0: np.ndarray, table, nu: float) -> float:
 
     Parameters
     ----------
-    model : Model
-        An engine II model.
-    q0 : numpy.ndarray
-        Static equilibrium coordinates [m or rad].
+    model, q0 : Model, numpy.ndarray
+        As in :func:`linearise` (units there).
     table : ContactTable
         The contact table (ellipse semi-axes per unit load, m/N^(1/3)).
     nu : float
@@ -536,10 +534,8 @@ def linear_critical_speed(lo_kmh: float = 10.0, hi_kmh: float = 800.0, tol_kmh: 
     ----------
     lo_kmh, hi_kmh : float, optional
         Speed interval searched [km/h].
-    tol_kmh : float, optional
-        Bisection tolerance [km/h].
-    n_scan : int, optional
-        Number of scan intervals.
+    tol_kmh, n_scan : float, int, optional
+        As in :func:`trackdamage.analysis.stability.critical_speed`.
     config : RunConfig, optional
         Chooses the vehicle and track parameter sets (default: the paper's).
     modal : ModalModel, optional

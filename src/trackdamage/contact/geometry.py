@@ -167,12 +167,10 @@ def contact_point_at(pair: TrackPair, u: float, shift: float) -> ContactPoint:
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
+    pair, shift : TrackPair, float
+        As in :func:`vertical_gap` (units there).
     u : float
         Upright rail-head coordinate of the contact point [m].
-    shift : float
-        Lateral wheel shift toward the field side [m].
 
     Returns
     -------
@@ -220,14 +218,12 @@ def refine_gap_minimum(pair: TrackPair, u0: float, du: float, shift: float) -> t
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
+    pair, shift : TrackPair, float
+        As in :func:`vertical_gap` (units there).
     u0 : float
         Rail-head coordinate of the sampled minimum [m].
     du : float
         Grid step of the sampling [m].
-    shift : float
-        Lateral wheel shift toward the field side [m].
 
     Returns
     -------
@@ -263,10 +259,8 @@ def contact_points(pair: TrackPair, shift: float = 0.0, two_point_tol: float = 1
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
-    shift : float, optional
-        Lateral wheel shift toward the field side [m].
+    pair, shift : TrackPair, float
+        As in :func:`gap_function`.
     two_point_tol : float, optional
         Gap tolerance above the global minimum within which a local minimum counts as a contact point [m].
     n : int, optional
@@ -307,10 +301,8 @@ def contact_point(pair: TrackPair, shift: float = 0.0) -> ContactPoint:
 
     Parameters
     ----------
-    pair : TrackPair
-        Wheel/rail pair from :func:`track_pair`.
-    shift : float, optional
-        Lateral wheel shift toward the field side [m].
+    pair, shift : TrackPair, float
+        As in :func:`gap_function`.
 
     Returns
     -------

@@ -351,7 +351,7 @@ class RunSummary:
         Parameters
         ----------
         key : str
-            A summary key (e.g. ``"Q_max"``).
+            As in :func:`unit`.
 
         Returns
         -------
@@ -365,7 +365,7 @@ class RunSummary:
         Parameters
         ----------
         key : str
-            A summary key (e.g. ``"Q_max"``).
+            As in :func:`entry`.
 
         Returns
         -------

@@ -67,12 +67,8 @@ def full_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict:
 
     Parameters
     ----------
-    h : Histories
-        The recorded histories of the run (SI units).
-    ctx : RunContext
-        The run's context (configuration, time step [s], wheel geometry [m]).
-    wall_s : float
-        Wall-clock time of the run [s].
+    h, ctx, wall_s : Histories, RunContext, float
+        As in :func:`summarize` (units there).
 
     Returns
     -------
@@ -136,12 +132,8 @@ def vertical_model_summary(h: Histories, ctx: RunContext, wall_s: float) -> dict
 
     Parameters
     ----------
-    h : Histories
-        The recorded histories of the run (SI units).
-    ctx : RunContext
-        The run's context (configuration, time step [s], wheel geometry [m]).
-    wall_s : float
-        Wall-clock time of the run [s].
+    h, ctx, wall_s : Histories, RunContext, float
+        As in :func:`summarize` (units there).
 
     Returns
     -------
@@ -267,12 +259,10 @@ def lateral_force_values(t, Qw, Yw, period: float, Y_qst: float, ctx: RunContext
 
     Parameters
     ----------
-    t : ndarray
-        Step times of the evaluation window (s).
+    t, period : ndarray, float
+        As in :func:`peak_force_damage` (units there).
     Qw, Yw : ndarray
         Vertical and lateral force of the evaluated wheel (N).
-    period : float
-        Wheel revolution period (s).
     Y_qst : float
         Quasi-static lateral force of the wheel (N).
     ctx : RunContext
@@ -304,14 +294,12 @@ def wear_and_rcf(t, tg, tgns, period: float) -> dict:
 
     Parameters
     ----------
-    t : ndarray
-        Step times of the evaluation window (s).
+    t, period : ndarray, float
+        As in :func:`peak_force_damage` (units there).
     tg : ndarray
         Wear number of the evaluated wheel (J/m).
     tgns : ndarray or None
         The wear number without the spin term (J/m); None for the vertical model (no ``nospin`` keys).
-    period : float
-        Wheel revolution period (s).
 
     Returns
     -------

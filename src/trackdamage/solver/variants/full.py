@@ -83,6 +83,8 @@ import numpy as np
 from ..kernel_common import kernel_toolkit
 from ..slots import COMMON_FLOATS, COMMON_INTS, COMMON_WHEEL_FLOATS, COMMON_WHEEL_INTS, table
 
+# twin of vertical.py's preamble: kept per module because numba resolves a kernel's callees from its own module's
+# globals, and solver.reference re-executes this file with __TRACKDAMAGE_PURE_PYTHON__ set for the pure-Python twin
 PURE = bool(globals().get("__TRACKDAMAGE_PURE_PYTHON__", False))
 
 
@@ -232,25 +234,13 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
 
     Parameters
     ----------
-    q : numpy.ndarray
-        Generalised coordinates (ndof,) [m or rad].
-    v : numpy.ndarray
-        Generalised velocities (ndof,) [m/s or rad/s].
+    q, v : numpy.ndarray
+        As in :func:`trackdamage.solver.kernel_common.element_forces`.
     t : float
         Time [s].
-    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, irr, dtab, tab, AI, AF
         The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
-        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
-    irr : numpy.ndarray
-        Track layout tables along s (irregularities [m], curvature [1/m], cant [rad]).
-    dtab : numpy.ndarray
-        Wheel-centre drop tables of the defects [m].
-    tab : numpy.ndarray
-        4-D contact or creep tables of the variant (units per field, :mod:`trackdamage.contact.tables`).
-    AI : numpy.ndarray
-        Auxiliary int64 per-body table of the variant.
-    AF : numpy.ndarray
-        Auxiliary float per-body table of the variant.
+        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`, where ``irr`` is ``layout``).
     hold : numpy.ndarray
         Creep forces held between RK stages [N, N m].
     acc : numpy.ndarray
@@ -564,20 +554,8 @@ def exit_cause(model, q, v, t, history, dt, pure_python=False) -> str:
 
     Parameters
     ----------
-    model : Model
-        A model of the ``full`` variant.
-    q : numpy.ndarray
-        Generalised coordinates [m or rad].
-    v : numpy.ndarray
-        Generalised velocities [m/s or rad/s].
-    t : float
-        Time [s].
-    history : numpy.ndarray or None
-        Per-step wheel forces Q, Y up to the previous step [N].
-    dt : float
-        Time step [s].
-    pure_python : bool, optional
-        Use the pure-Python twin of the kernel.
+    model, q, v, t, history, dt, pure_python
+        As in :func:`trackdamage.solver.variants.full_diagnostics.table_exit_cause` (units there).
 
     Returns
     -------

@@ -32,6 +32,8 @@ import numpy as np
 from ..kernel_common import kernel_toolkit
 from ..slots import COMMON_FLOATS, COMMON_INTS, COMMON_WHEEL_FLOATS, COMMON_WHEEL_INTS, table
 
+# twin of full.py's preamble: kept per module because numba resolves a kernel's callees from its own module's
+# globals, and solver.reference re-executes this file with __TRACKDAMAGE_PURE_PYTHON__ set for the pure-Python twin
 PURE = bool(globals().get("__TRACKDAMAGE_PURE_PYTHON__", False))
 
 jit, fastsim, _common = kernel_toolkit(PURE, __file__)
@@ -123,23 +125,10 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
 
     Parameters
     ----------
-    q : numpy.ndarray
-        Generalised coordinates (ndof,) [m or rad].
-    v : numpy.ndarray
-        Generalised velocities (ndof,) [m/s or rad/s].
-    t : float
-        Time [s].
-    P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
-        The model's arrays, in the order of :meth:`trackdamage.solver.model.Model.kernel_args` (shapes and
-        units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
-    hold : numpy.ndarray
-        Creep forces held between RK stages [N, N m].
-    acc : numpy.ndarray
-        (ndof,) generalised accelerations, written in place [m/s² or rad/s²].
-    wout : numpy.ndarray
-        (nw, n_outputs) per-wheel outputs (O_*), written in place (SI units).
-    use_hold : bool
-        Use the creep forces in ``hold`` instead of the creep law.
+    q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr, el_kb, WI, WF, layout, dtab, tab, AI, AF
+        As in the full variant's right-hand side (:mod:`trackdamage.solver.variants.full`, ``_rhs``; units there).
+    acc, wout, hold, use_hold
+        As there too (the same :data:`trackdamage.solver.stepper.RHS_SIGNATURE`).
 
     Returns
     -------
