@@ -71,11 +71,15 @@ def integrate(model: Model, q0: np.ndarray, v0: np.ndarray, n_steps: int, dt: fl
     done = 0
     rec = 0
     args = model.kernel_args()
+    bound = None if pure_python else getattr(kern, "run_chunk", None)
     while done < n_steps:
         n = min(chunk_steps, n_steps - done)
-        status, ndone, nrec = step.run_chunk(kern.rhs, q, v, done * dt, n, dt, out_every, done, rec_cols, delta_col,
-                                             dmax, hold_mode, *args, out_q[rec:], out_t[rec:], out_w[rec:],
-                                             full[done:], hold)
+        chunk_args = (q, v, done * dt, n, dt, out_every, done, rec_cols, delta_col, dmax, hold_mode, *args,
+                      out_q[rec:], out_t[rec:], out_w[rec:], full[done:], hold)
+        if bound is not None:  # the variant's own copy of the stepper (its rhs bound: no function-pointer call)
+            status, ndone, nrec = bound(*chunk_args)
+        else:
+            status, ndone, nrec = step.run_chunk(kern.rhs, *chunk_args)
         if status != stepper.STATUS_OK:
             t_fail = (done + ndone) * dt
             if status == stepper.STATUS_NAN:

@@ -35,8 +35,22 @@ if PURE:
             A kernel function.
         """
         return f
+
+    jit_inline = jit
 else:
     from numba import njit
+
+    def jit_inline(f):
+        """``f`` compiled by ``numba.njit(cache=True, inline="always")``: inlined into its callers at numba's IR
+        level (small helpers called per wheel and RK stage, where a call with array arguments costs more than the
+        body).
+
+        Parameters
+        ----------
+        f : function
+            A kernel function.
+        """
+        return njit(cache=True, inline="always")(f)
 
     def jit(f):
         """``f`` compiled by ``numba.njit(cache=True)``.
@@ -384,7 +398,7 @@ def interp_periodic(arr, x0, dx, n, period, x):
     return interp_uniform(arr, x0, dx, n, u)
 
 
-@jit
+@jit_inline
 def ramp_weights(t, P):
     """Fade-in of the track irregularity over [0, RAMP_T] (the run starts from static equilibrium on perfect
     track): the weight w(t) = (1 - cos(pi t / RAMP_T)) / 2 and its rate; (1, 0) from RAMP_T on.
@@ -407,7 +421,7 @@ def ramp_weights(t, P):
     return 1.0, 0.0
 
 
-@jit
+@jit_inline
 def wheel_defect(w, t, spin, P, IP, WI, WF, dtab):
     """Wheel-centre drop (m) of wheel ``w``'s defect and its slope d(drop)/d(rolled) at time t, the wheelset's spin
     DOF at ``spin`` (rad): rolled = DEF_PHASE + V t + R0 spin on the wheel's periodic table

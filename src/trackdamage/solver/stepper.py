@@ -281,5 +281,41 @@ def static_jacobian(rhs, q, h, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, e
     return worst
 
 
+def bind_stepper(namespace: dict, filename: str):
+    """This module's :func:`run_chunk`, compiled into a variant's module with the variant's own ``rhs`` bound
+    (a direct call instead of a call through a function pointer), cached by numba under that module's file.
+
+    The one stepper source serves every variant: its text is compiled in ``namespace`` (the variant module's
+    globals, which must hold ``rhs``) with the first argument ``rhs`` removed, so numba links the variant's rhs into
+    the loop. Measured: the call through a function pointer (:func:`run_chunk` with ``rhs`` as an argument) costs
+    8-15 % of a step, the price of passing ~25 arrays across a non-inlined call; the bound copy does not pay it.
+    The variant's numba cache is dropped when this file changes (``kernel_toolkit``'s dependencies).
+
+    Parameters
+    ----------
+    namespace : dict
+        The variant module's ``globals()``.
+    filename : str
+        The variant module's ``__file__`` (numba's cache locator keys on it).
+
+    Returns
+    -------
+    numba dispatcher
+        ``run_chunk(q, v, t0, n_steps, ...)``: :func:`run_chunk` without its first argument.
+    """
+    import inspect
+    import textwrap
+
+    from numba import njit
+
+    src = textwrap.dedent(inspect.getsource(run_chunk.py_func))
+    src = src[src.index("def run_chunk("):].replace("def run_chunk(rhs, ", "def run_chunk(", 1)
+    namespace.setdefault("rk4_update", rk4_update)
+    for name in ("STATUS_OK", "STATUS_NAN", "STATUS_PENETRATION"):
+        namespace.setdefault(name, globals()[name])
+    exec(compile(src, filename, "exec"), namespace)  # noqa: S102 (our own source, compiled into the variant)
+    return njit(cache=True)(namespace["run_chunk"])
+
+
 __all__ = ["RHS_SIGNATURE", "STATUS_NAN", "STATUS_OK", "STATUS_PENETRATION", "STATUS_RANGE", "evaluate",
-           "run_chunk", "static_jacobian", "MODEL_ARRAYS"]
+           "run_chunk", "static_jacobian", "MODEL_ARRAYS", "bind_stepper"]

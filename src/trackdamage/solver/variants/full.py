@@ -94,7 +94,6 @@ element_forces = _common.element_forces
 interp_uniform = _common.interp_uniform
 interp_periodic = _common.interp_periodic
 ramp_weights = _common.ramp_weights
-wheel_defect = _common.wheel_defect
 grid_cell = _common.grid_cell
 bilinear = _common.bilinear
 hermite_roll = _common.hermite_roll
@@ -302,7 +301,15 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         zi = wr * zi
         yi = wr * yi
         rolled_rate = V + R0 * v[isp]
-        dflat, dslope = wheel_defect(w, t, q[isp], P, IP, WI, WF, dtab)
+        # the wheel's defect (drop, slope): kernel_common.wheel_defect written out (as a call it costs time, see the
+        # vertical variant)
+        dflat = 0.0
+        dslope = 0.0
+        idef = WI[w, W_DEF]
+        if idef >= 0 and IP[I_DEFECTS_ON] != 0 and V * t >= P[P_DEF_ON]:
+            rolled = P[P_DEF_PHASE] + V * t + R0 * q[isp]
+            dflat, dslope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N],
+                                            WF[w, WF_DEF_PERIOD], rolled)
         phr = 0.0
         phr_rate = 0.0
         if irr_roll >= 0:
@@ -482,9 +489,11 @@ if PURE:
 else:
     from numba import njit
 
-    from ..stepper import RHS_SIGNATURE
+    from ..stepper import RHS_SIGNATURE, bind_stepper
 
     rhs = njit(RHS_SIGNATURE, cache=True)(_rhs)
+    #: the one stepper with this variant's rhs bound (trackdamage.solver.stepper.bind_stepper)
+    run_chunk = bind_stepper(globals(), __file__)
 
 
 # --- the variant's declaration (Python side) -----------------------------------------------------------------------

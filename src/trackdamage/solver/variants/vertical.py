@@ -41,7 +41,6 @@ interp_uniform = _common.interp_uniform
 interp_periodic = _common.interp_periodic
 element_forces = _common.element_forces
 ramp_weights = _common.ramp_weights
-wheel_defect = _common.wheel_defect
 
 FLOATS = COMMON_FLOATS.extended(*table("P", "NP",
     ("CH", "N/m^1.5", "Hertz constant of the nominal contact, N = C_H delta^1.5"),
@@ -164,7 +163,15 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         zw = q[iz] + y * q[ir]
         vzw = v[iz] + y * v[ir]
         rolled_rate = V + R0 * v[isp]
-        dflat, dslope = wheel_defect(w, t, q[isp], P, IP, WI, WF, dtab)
+        # the wheel's defect (drop, slope): a twin of kernel_common.wheel_defect written out, because as a call
+        # (even inlined by numba) it cost 13 % of this rhs (1755 vs 1550 ns, measured)
+        dflat = 0.0
+        dslope = 0.0
+        idef = WI[w, W_DEF]
+        if idef >= 0 and IP[I_DEFECTS_ON] != 0 and V * t >= P[P_DEF_ON]:
+            rolled = P[P_DEF_PHASE] + V * t + R0 * q[isp]
+            dflat, dslope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N],
+                                            WF[w, WF_DEF_PERIOD], rolled)
         delta = q[irl] + r_irr - zw - dflat
         ddelta = v[irl] + r_rate - vzw - dslope * rolled_rate
         N = 0.0
@@ -200,9 +207,11 @@ if PURE:
 else:
     from numba import njit
 
-    from ..stepper import RHS_SIGNATURE
+    from ..stepper import RHS_SIGNATURE, bind_stepper
 
     rhs = njit(RHS_SIGNATURE, cache=True)(_rhs)
+    #: the one stepper with this variant's rhs bound (trackdamage.solver.stepper.bind_stepper)
+    run_chunk = bind_stepper(globals(), __file__)
 
 
 # --- the variant's declaration (Python side) -----------------------------------------------------------------------
