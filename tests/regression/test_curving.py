@@ -75,3 +75,34 @@ def test_a_record_that_ends_before_the_steady_curve_is_one_clear_error():
         Simulation(RunConfig(speed_kmh=70.0, curve_radius_m=600.0, cant_mm=60.0, distance_m=40.0))
     with pytest.raises(InputError, match="tangent-track model"):
         Simulation(RunConfig(speed_kmh=70.0, curve_radius_m=600.0, distance_m=120.0, model="vertical"))
+
+
+@pytest.fixture(scope="module")
+def radius_sweep():
+    """Left-hand curves without irregularity: R = 150 m (no cant, 40 km/h) and 250/400/600 m (60 mm, 70 km/h
+    apart from 250 m: no cant, 40 km/h); each run's summary and its 1R flange-zone normal force."""
+    out = {}
+    for R, h, v in ((150.0, 0.0, 40.0), (250.0, 0.0, 40.0), (400.0, 60.0, 70.0), (600.0, 60.0, 70.0)):
+        res = Simulation(RunConfig(speed_kmh=v, curve_radius_m=R, cant_mm=h, distance_m=110.0, irregularity="none",
+                                   transition_m=30.0)).run()
+        d = res.histories.t * (v / 3.6)
+        steady = d >= res.summary["window_start_m"]
+        flange = res.histories.output("N_flange")[steady, 1]  # wheel index 1 = 1R
+        out[R] = (res.summary, float(flange.mean()))
+    return out
+
+
+def test_tight_curves_wear_the_leading_outer_wheel(radius_sweep):
+    """The textbook picture of curving (Iwnicki (ed.), Handbook of Railway Vehicle Dynamics, 2006, ch. 8; Burstow's
+    Tgamma bands, above ~65-175 J/m wear dominates over RCF): the leading outer wheel (1R in a left-hand curve)
+    runs on its flange in tight curves and carries the largest lateral force and wear number; both fall steeply with
+    the radius. Measured (engine-2.2.0): Tgamma_mean of 1R 383, 222, 75, 4 J/m at R = 150, 250, 400, 600 m."""
+    tg = {R: s["Tgamma_mean_J_per_m"] for R, (s, _) in radius_sweep.items()}
+    assert tg[150.0] > tg[250.0] > tg[400.0] > tg[600.0]
+    assert tg[150.0] > 175.0 > tg[600.0]  # wear-dominated in the tight curve, not in the wide one
+    s150, flange150 = radius_sweep[150.0]
+    assert flange150 > 5e3 and radius_sweep[600.0][1] < 0.1 * flange150  # flange contact in the tight curve only
+    y = s150["Y_mean_kN_all"]
+    assert max(y, key=y.get) in ("1R", "3R") and y["1R"] > 2 * abs(y["1L"])  # leading outer wheels of each bogie
+    for R, (s, _) in radius_sweep.items():
+        assert s["Y_over_Q_2m"] < 0.8, (R, s["Y_over_Q_2m"])  # EN 14363 limit (R >= 250 m) kept
