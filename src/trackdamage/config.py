@@ -141,8 +141,9 @@ class RunConfig(InputModel):
     axle_torque_kNm: float | None = Field(
         None, description="constant torque on every axle (kN m), + traction, - braking; None = the vehicle set's value"
     )
-    model: Literal["full", "vertical"] = Field(
-        "full", description="full = engine II (lateral dynamics, full creep); vertical = engine I (vertical-longitudinal)"
+    model: str = Field(
+        "full", description="full = engine II (lateral dynamics, full creep); vertical = engine I (vertical-longitudinal); "
+        "or a variant registered with trackdamage.register_variant"
     )
     defects: tuple[DefectSpec, ...] = Field(
         (), description="wheel defects: tables {kind, wheel, **params} of registered kinds (besides the flat shorthand)"
@@ -183,6 +184,15 @@ class RunConfig(InputModel):
             raise ValueError(f"curve_radius_m builds the built-in curve; it cannot be combined with layout "
                              f"{self.layout!r}")
         return self
+
+    @field_validator("model")
+    @classmethod
+    def _model_name(cls, v: str) -> str:
+        from .solver.variants import variant_names  # names only: no kernel is loaded here
+
+        if v not in variant_names():
+            raise ValueError(f"unknown model {v!r}; valid: {', '.join(variant_names())}")
+        return v
 
     @field_validator("layout")
     @classmethod
