@@ -1,9 +1,11 @@
-"""Rolling-stock defects: registered wheel defects (:mod:`.registry`, built-ins ``flat`` and ``polygon``), their
-wheel-centre drop tables (:mod:`.envelope`), the wheel flat as a wheel-centre trajectory, Jenkins P1/P2 bounds."""
+"""Rolling-stock defects: registered wheel defects (:mod:`.registry`; built-ins ``flat``, ``polygon``, ``eccentric``,
+``measured``), their wheel-centre drop tables (:mod:`.envelope`), the wheel flat as a wheel-centre trajectory,
+Jenkins P1/P2 bounds."""
 
 from __future__ import annotations
 
 from .builtin import FlatDefect, PolygonDefect  # importing it registers the built-in kinds (register_defect)
+from .library import EccentricDefect, MeasuredDefect, read_profile_csv  # registers eccentric and measured
 from .envelope import DefectTable, defect_table, defect_tables, wheel_centre_drop, wheel_defects
 from .flat import (
     SHAPES,
@@ -29,7 +31,9 @@ from .jenkins import (
 
 __all__ = [
     "DefectTable",
+    "EccentricDefect",
     "FlatDefect",
+    "MeasuredDefect",
     "PolygonDefect",
     "defect_kinds",
     "defect_table",
@@ -55,4 +59,5 @@ __all__ = [
     "jenkins_p1",
     "jenkins_p2",
     "radius_deviation",
+    "read_profile_csv",
 ]

@@ -249,11 +249,12 @@ def defect_table(defects: Sequence[Any], wheel_radius: float, *, points: int | N
                  n_theta: int = THETA_POINTS) -> DefectTable:
     """The centre-drop table of one wheel carrying ``defects`` (a sequence of defect objects).
 
-    A single defect with a ``centre_drop_table(wheel_radius)`` method gives that (exact) table; otherwise Δr is summed
-    and the generic envelope (:func:`wheel_centre_drop`) is tabulated: over the support of Δr widened on each side by
-    the search window (zero at both ends) when that stays inside [−π, π), with the step of ``points`` samples over that
-    span or by default of ``LOCAL_POINTS`` samples over the support itself, on a grid through rolled = 0; else over [−πR, πR] (``points``, default
-    ``FULL_POINTS``, first value == last value). Δr == 0 gives a two-point zero table.
+    A single defect with a ``centre_drop_table(wheel_radius)`` method gives that (exact) table unless it returns None;
+    otherwise Δr is summed and the generic envelope (:func:`wheel_centre_drop`) is tabulated: over the support of Δr
+    widened on each side by the search window (zero at both ends) when that stays inside [−π, π), with the step of
+    ``points`` samples over that span or by default of ``LOCAL_POINTS`` samples over the support itself, on a grid
+    through rolled = 0; else over [−πR, πR] (``points``, default ``FULL_POINTS``, first value == last value). Δr == 0
+    gives a two-point zero table.
 
     Parameters
     ----------
@@ -271,8 +272,10 @@ def defect_table(defects: Sequence[Any], wheel_radius: float, *, points: int | N
         raise InputError("defect_table needs at least one defect")
     if points is not None and (isinstance(points, bool) or int(points) != points or points < 2):
         raise InputError(f"points must be a whole number >= 2, got {points!r}")
+    table = None
     if len(defects) == 1 and callable(getattr(defects[0], "centre_drop_table", None)):
         table = defects[0].centre_drop_table(wheel_radius)
+    if table is not None:
         if not isinstance(table, DefectTable):
             raise InputError(f"{type(defects[0]).__name__}.centre_drop_table returned {type(table).__name__}, "
                              "not a DefectTable")

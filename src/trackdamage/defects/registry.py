@@ -16,11 +16,12 @@ made, with the radius of its ``vehicle`` set, so a defect that does not fit the 
 
 **An exact table (optional).** A defect may also have ``centre_drop_table(wheel_radius) -> DefectTable``; when a
 wheel carries that defect alone, the engine uses this table instead of the generic envelope
-(:func:`trackdamage.defects.envelope.wheel_centre_drop`). The built-in flat uses it to keep the engine's numbers
-(its table is exactly :class:`~trackdamage.defects.flat.WheelFlat`'s).
+(:func:`trackdamage.defects.envelope.wheel_centre_drop`); returning None asks for the generic envelope. The built-in
+flat uses it to keep the engine's numbers (its table is exactly :class:`~trackdamage.defects.flat.WheelFlat`'s).
 
-Built-ins (registered with :func:`register_defect` like any user defect, see :mod:`trackdamage.defects.builtin`):
-``flat`` (``length_mm``, ``shape``) and ``polygon`` (``order``, ``amplitude_mm``, ``phase_deg``).
+Built-ins (registered with :func:`register_defect` like any user defect, see :mod:`trackdamage.defects.builtin` and
+:mod:`trackdamage.defects.library`): ``flat`` (``length_mm``, ``shape``, ``position_deg``), ``polygon`` (``order``,
+``amplitude_mm``, ``phase_deg``), ``eccentric`` (``e_mm``, ``phase_deg``) and ``measured`` (``path``, ``scale``).
 """
 
 from __future__ import annotations
