@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import sys
 from pathlib import Path
-from typing import Optional
+from typing import Any, List, Optional
 
 import typer
 
@@ -31,6 +32,79 @@ def _progress_bar():
             sys.stderr.flush()
 
     return cb
+
+
+_INT = re.compile(r"^[+-]?[0-9]+$")
+_KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+
+
+def _value(text: str) -> Any:
+    """'20' -> 20, '0.05' / '1e-3' -> float, 'true' / 'false' -> bool, anything else -> the string itself."""
+    if _INT.match(text):
+        return int(text)
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def parse_defect(text: str, default_wheel: str) -> dict[str, Any]:
+    """One ``--defect KIND[:key=value,...]`` option as a defect table ``{"kind": KIND, "wheel": ..., **params}``.
+
+    Values are read as int (``20``), float (``0.05``, ``1e-3``), bool (``true``/``false``) or else kept as strings
+    (``shape=chord``, ``path=prof.csv``; a value cannot hold a comma). ``wheel=`` picks the wheel, by default
+    ``default_wheel``. The kind and the parameter names are checked against the registry
+    (:func:`trackdamage.defects.registry.check_parameters`); the values are checked when the run config is made.
+
+    Parameters
+    ----------
+    text : str
+        The option's value, e.g. ``polygon:order=20,amplitude_mm=0.05`` or ``flat:length_mm=30,wheel=2L``
+        (parameters in the defect's own units, as their names say: mm, deg).
+    default_wheel : str
+        Wheel of a defect without ``wheel=`` (the run's ``--wheel``).
+
+    Returns
+    -------
+    dict
+        The defect table for :class:`~trackdamage.config.RunConfig` ``defects``.
+
+    Raises
+    ------
+    InputError
+        Bad syntax, an unknown kind, an unknown, repeated or missing parameter; the message quotes the option.
+    """
+    from ..defects.registry import check_parameters
+
+    where = f"--defect {text!r}"
+    kind, sep, rest = text.partition(":")
+    kind = kind.strip()
+    if not kind:
+        raise InputError(f"{where}: expected KIND[:key=value,...], e.g. polygon:order=20,amplitude_mm=0.05")
+    wheel: str | None = None
+    params: dict[str, Any] = {}
+    if sep and not rest.strip():
+        raise InputError(f"{where}: nothing after ':' (expected key=value,...)")
+    for item in rest.split(",") if sep else []:
+        key, eq, val = (part.strip() for part in item.partition("="))
+        if not eq or not _KEY.match(key) or not val:
+            raise InputError(f"{where}: expected key=value, got {item.strip()!r}")
+        if key in params or (key == "wheel" and wheel is not None):
+            raise InputError(f"{where}: {key!r} given twice")
+        if key == "kind":
+            raise InputError(f"{where}: the kind goes before ':', not as kind=")
+        if key == "wheel":
+            wheel = val
+        else:
+            params[key] = _value(val)
+    try:
+        check_parameters(kind, params)
+    except InputError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    return {"kind": kind, "wheel": default_wheel if wheel is None else wheel, **params}
 
 
 @app.command()
@@ -63,6 +137,11 @@ def simulate(
     transition_m: Optional[float] = typer.Option(None, "--transition-m",
                                                  help="clothoid transition with its cant ramp (m); default 2 mm/m"),
     curve_direction: Optional[str] = typer.Option(None, "--curve-direction", help="left | right"),
+    defect: Optional[List[str]] = typer.Option(
+        None, "--defect",
+        help="a wheel defect KIND[:key=value,...], repeatable, added to the config file's defects: e.g. "
+             "polygon:order=20,amplitude_mm=0.05 or flat:length_mm=30,position_deg=180,wheel=2L "
+             "(wheel defaults to --wheel); kinds: flat, polygon, eccentric, measured or registered ones"),
     model: Optional[str] = typer.Option(None, "--model",
                                         help="full = engine II (lateral dynamics, contact tables, full creep; default); "
                                              "vertical = engine I (vertical-longitudinal model only, faster)"),
@@ -90,6 +169,9 @@ def simulate(
                        seed=seed, irregularity=irregularity, flat_shape=flat_shape, model=model,
                        axle_torque_kNm=axle_torque, curve_radius_m=curve_radius, cant_mm=cant_mm,
                        transition_m=transition_m, curve_direction=curve_direction)
+    if defect:
+        extra = [parse_defect(text, cfg.wheel) for text in defect]
+        cfg = cfg.updated(defects=[{"kind": d.kind, "wheel": d.wheel, **d.params} for d in cfg.defects] + extra)
     # output paths and formats before any work (a wrong extension must not cost a whole run)
     if out is not None:
         check_output_path(out, NETCDF_FORMATS, "--out")
@@ -119,6 +201,9 @@ def simulate(
         return
     for line in summary_lines(s):
         typer.echo(line)
+    if cfg.defects:
+        typer.echo("  defects           " + "; ".join(
+            f"{d.kind} on {d.wheel} ({', '.join(f'{k}={v}' for k, v in d.params.items())})" for d in cfg.defects))
 
 
 def summary_lines(s: dict) -> list[str]:
