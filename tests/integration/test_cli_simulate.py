@@ -118,3 +118,55 @@ def test_progress_callback_reaches_total():
     sim.run(progress=lambda done, total: calls.append((done, total)))
     assert calls and calls[-1] == (sim.n_steps, sim.n_steps)
     assert all(b[0] > a[0] for a, b in zip(calls, calls[1:]))
+
+
+def test_defect_option(tmp_path):
+    """--defect, repeatable: a polygon on --wheel and a positioned flat on another wheel; the summary's wheel is
+    loaded by its polygon, and the text output lists both defects."""
+    base = ["--model", "vertical", "--speed", "60", "--distance", SHORT, "--irregularity", "none", "--wheel", "2L"]
+    r = _run(*base, "--json")
+    assert r.returncode == 0, r.stderr
+    healthy = json.loads(r.stdout)
+    r = _run(*base, "--json", "--defect", "polygon:order=20,amplitude_mm=0.05,phase_deg=90")
+    assert r.returncode == 0, r.stderr
+    poly = json.loads(r.stdout)
+    assert poly["wheel"] == "2L" and poly["Q_kN"] > healthy["Q_kN"] + 1.0
+    r = _run(*base, "--defect", "polygon:order=20,amplitude_mm=0.05", "--defect",
+             "flat:length_mm=30,position_deg=120,shape=chord,wheel=1R")
+    assert r.returncode == 0, r.stderr
+    assert ("defects           polygon on 2L (order=20, amplitude_mm=0.05); flat on 1R (length_mm=30, "
+            "position_deg=120, shape=chord)") in r.stdout
+    h = subprocess.run([EXE, "simulate", "--help"], capture_output=True, text=True, timeout=60)
+    assert "--defect" in h.stdout
+
+
+@pytest.mark.parametrize(
+    "spec,needle",
+    [
+        ("polygon:order20", "expected key=value, got 'order20'"),
+        (":order=20", "expected KIND"),
+        ("polygon:", "nothing after ':'"),
+        ("bogus:x=1", "unknown defect kind 'bogus'"),
+        ("polygon:order=20,amp=0.1", "has no parameter 'amp'"),
+        ("polygon:amplitude_mm=0.1", "needs parameter 'order'"),
+        ("polygon:order=20,order=3,amplitude_mm=0.1", "'order' given twice"),
+        ("polygon:order=20,amplitude_mm=nan", "amplitude_mm must be a finite number"),
+        ("polygon:order=20,amplitude_mm=-1", "amplitude_mm must be >= 0, got -1"),
+        ("eccentric:e_mm=1,wheel_radius=1", "'wheel_radius' is set from the vehicle"),
+        ("flat:length_mm=30,wheel=9Q", "'9Q'"),
+        ("measured:path=no_such_profile.csv", "no_such_profile.csv' does not exist"),
+    ],
+)
+def test_bad_defect_option_one_line_error(spec, needle):
+    test_bad_input_one_line_error(["--speed", "30", "--model", "vertical", "--distance", SHORT, "--defect", spec],
+                                  needle)
+
+
+def test_parse_defect_values():
+    from trackdamage.cli.cmd_simulate import parse_defect
+
+    d = parse_defect("polygon:order=20,amplitude_mm=5e-2,phase_deg=-30.5", "3R")
+    assert d == {"kind": "polygon", "wheel": "3R", "order": 20, "amplitude_mm": 0.05, "phase_deg": -30.5}
+    assert isinstance(d["order"], int) and isinstance(d["amplitude_mm"], float)
+    assert parse_defect(" flat : length_mm = 30 , shape = chord , wheel = 2L ", "1R") == {
+        "kind": "flat", "wheel": "2L", "length_mm": 30, "shape": "chord"}
