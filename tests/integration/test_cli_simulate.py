@@ -170,3 +170,13 @@ def test_parse_defect_values():
     assert isinstance(d["order"], int) and isinstance(d["amplitude_mm"], float)
     assert parse_defect(" flat : length_mm = 30 , shape = chord , wheel = 2L ", "1R") == {
         "kind": "flat", "wheel": "2L", "length_mm": 30, "shape": "chord"}
+
+
+def test_defect_option_adds_to_the_config_files_defects(tmp_path):
+    cfg = tmp_path / "run.toml"
+    cfg.write_text(f'model = "vertical"\ndistance_m = {SHORT}\nirregularity = "none"\nwheel = "2R"\n\n'
+                   '[[defects]]\nkind = "polygon"\nwheel = "1L"\norder = 10\namplitude_mm = 0.02\n')
+    r = _run("--config", str(cfg), "--defect", "eccentric:e_mm=0.3,phase_deg=90")
+    assert r.returncode == 0, r.stderr
+    assert ("defects           polygon on 1L (order=10, amplitude_mm=0.02); eccentric on 2R (e_mm=0.3, "
+            "phase_deg=90)") in r.stdout
