@@ -66,3 +66,18 @@ def test_a_polygon_on_another_wheel_loads_that_wheel():
 def test_a_wheel_the_vehicle_does_not_have_is_one_clear_error():
     with pytest.raises(td.InputError, match="5R"):
         Simulation(td.RunConfig(wheel="5R", **BASE))
+
+
+@pytest.mark.parametrize("defect", [{"kind": "eccentric", "e_mm": 1.0}, {"kind": "polygon", "order": 20,
+                                                                          "amplitude_mm": 0.05}])
+def test_a_defect_without_a_round_part_does_not_step_in(defect):
+    """A polygon or an eccentric wheel has no round part to switch on at: it acts from t = 0, faded in with the
+    irregularity (Model.set_defects, slot DEF_FADE), so its phase does not matter. Before the fade-in the switch-on
+    step put an impact into the window: Q 263 against 122 kN (eccentric 1 mm at phase 0 and 90 deg), 168 against
+    125 kN (polygon)."""
+    base = dict(speed_kmh=60.0, distance_m=15.0, irregularity="none", model="vertical")
+    q = [Simulation(td.RunConfig(defects=[{**defect, "wheel": "1R", "phase_deg": ph}], **base)).run().summary["Q_kN"]
+         for ph in (0.0, 90.0)]
+    assert q[0] == pytest.approx(q[1], rel=0.01)
+    round_q = Simulation(td.RunConfig(**base)).run().summary["Q_kN"]
+    assert round_q < q[0] < 1.1 * round_q  # a small defect, a small dynamic increment

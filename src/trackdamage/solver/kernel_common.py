@@ -423,30 +423,32 @@ def ramp_weights(t, P):
 
 @jit_inline
 def wheel_defect(w, t, spin, P, IP, WI, WF, dtab):
-    """Wheel-centre drop (m) of wheel ``w``'s defect and its slope d(drop)/d(rolled) at time t, the wheelset's spin
-    DOF at ``spin`` (rad): rolled = DEF_PHASE + V t + R0 spin on the wheel's periodic table
-    (:mod:`trackdamage.defects`); (0, 0) for a round wheel, before DEF_ON or with the defects off.
+    """Wheel-centre drop (m) of wheel ``w``'s defect, its slope d(drop)/d(rolled) and the rate (m/s) the fade-in
+    adds to the drop, at time t (s), the wheelset's spin DOF at ``spin`` (rad): rolled = DEF_PHASE + V t + R0 spin
+    on the wheel's periodic table (:mod:`trackdamage.defects`); a defect with DEF_FADE acts from t = 0, weighted by
+    :func:`ramp_weights`; (0, 0, 0) for a round wheel, before DEF_ON or with the defects off. (The built-in kernels
+    write this out: as a call it cost 13 % of the vertical rhs.)
 
     Parameters
     ----------
     w : int
         Wheel index.
     t : float
-        Time [s].
+        Time (s).
     spin : float
-        Spin coordinate of the wheelset [rad].
-    P, IP, WI, WF, dtab
-        Model arrays (shapes and units: :data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
-
-    Returns
-    -------
-    tuple of float
-        Drop [m] and slope d(drop)/d(rolled) [1].
+        The wheelset's spin DOF (rad).
+    P, IP, WI, WF, dtab : ndarray
+        The model's arrays (:data:`trackdamage.solver.stepper.MODEL_ARRAYS`).
     """
     idef = WI[w, W_DEF]
     V = P[P_V]
-    if idef < 0 or IP[I_DEFECTS_ON] == 0 or V * t < P[P_DEF_ON]:
-        return 0.0, 0.0
+    fade = WI[w, W_DEF_FADE] != 0
+    if idef < 0 or IP[I_DEFECTS_ON] == 0 or (not fade and V * t < P[P_DEF_ON]):
+        return 0.0, 0.0, 0.0
     rolled = P[P_DEF_PHASE] + V * t + P[P_R0] * spin
-    return interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N], WF[w, WF_DEF_PERIOD],
-                           rolled)
+    d, slope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N], WF[w, WF_DEF_PERIOD],
+                               rolled)
+    if fade and t < P[P_RAMP_T]:
+        wr, wr_rate = ramp_weights(t, P)
+        return wr * d, wr * slope, wr_rate * d
+    return d, slope, 0.0

@@ -160,6 +160,10 @@ class Model:
         :class:`trackdamage.defects.DefectTable`), the rolled distance at t = 0 and the travelled distance from
         which they act.
 
+        A defect switches on at ``active_from`` only if its drop is zero around the rolled distance it has there (a
+        flat, placed at the top of the wheel then): otherwise (a polygon, an eccentric wheel: no round part) it
+        would step in and excite an impact, so it acts from t = 0, faded in with the irregularity (slot DEF_FADE).
+
         Parameters
         ----------
         tables : dict of int to DefectTable
@@ -173,9 +177,12 @@ class Model:
         dtab = np.zeros((max(len(tables), 1), n))
         for w in range(len(self.wheels)):
             self.set_wheel(w, DEF=-1, DEF_N=0)
+        for w in range(len(self.wheels)):
+            self.set_wheel(w, DEF_FADE=0)
         for row, (w, t) in enumerate(sorted(tables.items())):
             dtab[row, :len(t.drop)] = t.drop
-            self.set_wheel(w, DEF=row, DEF_N=len(t.drop), DEF_X0=t.x0, DEF_DS=t.ds, DEF_PERIOD=t.period)
+            self.set_wheel(w, DEF=row, DEF_N=len(t.drop), DEF_X0=t.x0, DEF_DS=t.ds, DEF_PERIOD=t.period,
+                           DEF_FADE=0 if _zero_near(t, phase + active_from) else 1)
         self.dtab = np.ascontiguousarray(dtab)
         self.set(DEF_PHASE=phase, DEF_ON=active_from, DEFECTS_ON=1 if tables else 0)
 
@@ -189,6 +196,16 @@ class Model:
     def new_hold(self) -> np.ndarray:
         """A zeroed creep-hold array for the stepper, (nw, zones, 4)."""
         return np.zeros((len(self.wheels), max(self.variant.hold_zones, 1), 4))
+
+
+def _zero_near(table, rolled: float, half_width: float = 0.02) -> bool:
+    """Whether a defect table's drop is exactly zero within ``half_width`` (m) of rolled distance ``rolled`` (m),
+    periodic in its period, by linear interpolation of the table."""
+    x = rolled + np.linspace(-half_width, half_width, 41)
+    p = table.period
+    u = x - p * np.floor((x + 0.5 * p) / p)
+    grid = table.x0 + table.ds * np.arange(len(table.drop))
+    return bool(np.all(np.interp(u, grid, np.asarray(table.drop), left=table.drop[0], right=table.drop[-1]) == 0.0))
 
 
 def external_forces(dm: DofMap, bodies, gravity: float, torques: dict[str, float] | None):

@@ -148,6 +148,8 @@ COMMON_WHEEL_INTS = table(
     ("SIDE", "-", "0 left, 1 right: row of the layout tables"),
     ("DEF", "-", "row of this wheel's defect table in the defect array, -1 for a round wheel"),
     ("DEF_N", "-", "points of this wheel's defect table"),
+    ("DEF_FADE", "-", "1: the defect is not zero where it would switch on, so it acts from t = 0, faded in with the "
+                      "irregularity (over RAMP_T); 0: it switches on at DEF_ON (a flat, at the top then)"),
 )
 #: per-wheel float columns every variant has
 COMMON_WHEEL_FLOATS = table(

@@ -305,11 +305,17 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         # vertical variant)
         dflat = 0.0
         dslope = 0.0
+        dfade = 0.0  # rate of the drop from the fade-in weight (m/s)
         idef = WI[w, W_DEF]
-        if idef >= 0 and IP[I_DEFECTS_ON] != 0 and V * t >= P[P_DEF_ON]:
+        fade = WI[w, W_DEF_FADE] != 0
+        if idef >= 0 and IP[I_DEFECTS_ON] != 0 and (fade or V * t >= P[P_DEF_ON]):
             rolled = P[P_DEF_PHASE] + V * t + R0 * q[isp]
             dflat, dslope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N],
                                             WF[w, WF_DEF_PERIOD], rolled)
+            if fade and t < P[P_RAMP_T]:  # faded in with the irregularity (no step at switch-on)
+                dfade = wr_rate * dflat
+                dflat = wr * dflat
+                dslope = wr * dslope
         phr = 0.0
         phr_rate = 0.0
         if irr_roll >= 0:
@@ -336,7 +342,7 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         zW = q[iz] + sig * yk * q[ir]
         vzW = v[iz] + sig * yk * v[ir]
         dgeo = q[irz] + sig * rey * phr + zi - zW - dflat + rho * s
-        dgeo_rate = (v[irz] + sig * rey * phr_rate + z_rate - vzW - dslope * rolled_rate + rho_rate * s
+        dgeo_rate = (v[irz] + sig * rey * phr_rate + z_rate - vzW - dslope * rolled_rate - dfade + rho_rate * s
                      + rho * s_rate)
         Qw = 0.0
         Yw = 0.0
@@ -403,7 +409,7 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
                 vx = V + v[ix] - yaw_rate_abs * sig * lever - omega * rc
                 vy = v[iy] + rk * v[ir] - omega * rc * yaw - v[iry] + (rez + rdz) * phr_rate
                 vz = (v[iz] + sig * lever * v[ir] - v[irz] - sig * (rey + rdy) * phr_rate - z_rate
-                      + dslope * rolled_rate)
+                      + dslope * rolled_rate + dfade)
                 xi = vx / V
                 eta = (vy * cg + sig * vz * sg) / V
                 phi = (-sig * omega * sgw + yaw_rate_abs * cg) / V

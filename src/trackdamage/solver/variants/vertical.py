@@ -167,13 +167,19 @@ def _rhs(q, v, t, P, IP, minv, fext, el_idx, el_coef, el_k, el_c, el_ref, el_clr
         # (even inlined by numba) it cost 13 % of this rhs (1755 vs 1550 ns, measured)
         dflat = 0.0
         dslope = 0.0
+        dfade = 0.0  # rate of the drop from the fade-in weight (m/s)
         idef = WI[w, W_DEF]
-        if idef >= 0 and IP[I_DEFECTS_ON] != 0 and V * t >= P[P_DEF_ON]:
+        fade = WI[w, W_DEF_FADE] != 0
+        if idef >= 0 and IP[I_DEFECTS_ON] != 0 and (fade or V * t >= P[P_DEF_ON]):
             rolled = P[P_DEF_PHASE] + V * t + R0 * q[isp]
             dflat, dslope = interp_periodic(dtab[idef], WF[w, WF_DEF_X0], WF[w, WF_DEF_DS], WI[w, W_DEF_N],
                                             WF[w, WF_DEF_PERIOD], rolled)
+            if fade and t < P[P_RAMP_T]:  # faded in with the irregularity (no step at switch-on)
+                dfade = wr_rate * dflat
+                dflat = wr * dflat
+                dslope = wr * dslope
         delta = q[irl] + r_irr - zw - dflat
-        ddelta = v[irl] + r_rate - vzw - dslope * rolled_rate
+        ddelta = v[irl] + r_rate - vzw - dslope * rolled_rate - dfade
         N = 0.0
         if delta > 0.0:
             N = CH * delta * math.sqrt(delta) + cc * ddelta
