@@ -102,6 +102,14 @@ CAMPAIGN_FIELDS = {"schema": (int,), "engine_version": (str,), "config": (dict,)
 CAMPAIGN_OPTIONAL = {"campaign_hash": (str,)}
 
 
+def _check_head(data: Any, fields: dict, optional: dict) -> str | None:
+    """Why a plan.json or campaign.json content is not valid at its top level (fields, types, schema), or None."""
+    why = check_fields(data, fields, optional)
+    if why is None and data["schema"] != PLAN_SCHEMA:
+        why = f"schema {data['schema']!r} is not {PLAN_SCHEMA}"
+    return why
+
+
 def check_plan(data: Any) -> tuple[list[PlannedRun] | None, str | None]:
     """``(runs, None)`` for a valid plan.json content, else ``(None, why)``: fields and types, schema, and every
     run's config (validated as a RunConfig) hashing with the plan's engine version to its run id.
@@ -117,9 +125,7 @@ def check_plan(data: Any) -> tuple[list[PlannedRun] | None, str | None]:
     """
     from ..config import RunConfig
 
-    why = check_fields(data, PLAN_FIELDS, PLAN_OPTIONAL)
-    if why is None and data["schema"] != PLAN_SCHEMA:
-        why = f"schema {data['schema']!r} is not {PLAN_SCHEMA}"
+    why = _check_head(data, PLAN_FIELDS, PLAN_OPTIONAL)
     if why is not None:
         return None, why
     ev = data["engine_version"]
@@ -155,9 +161,7 @@ def check_campaign(data: Any) -> tuple[CampaignConfig | None, str | None]:
     -------
     tuple
     """
-    why = check_fields(data, CAMPAIGN_FIELDS, CAMPAIGN_OPTIONAL)
-    if why is None and data["schema"] != PLAN_SCHEMA:
-        why = f"schema {data['schema']!r} is not {PLAN_SCHEMA}"
+    why = _check_head(data, CAMPAIGN_FIELDS, CAMPAIGN_OPTIONAL)
     if why is not None:
         return None, why
     try:

@@ -112,16 +112,12 @@ def transition_peaks(h: Histories, ctx: RunContext) -> dict:
     dict
         ``Y_over_Q_2m``, ``sum_Y_2m_kN``, ``Y_max_kN`` (largest |Y| of any wheel) and ``Q_max_kN`` over that part.
     """
-    from ..damage.quasistatic import sliding_mean_max
-
     d = h.t_full * ctx.speed
     part = (d >= ctx.settling - WINDOW_TOL) & (d < ctx.window_start - WINDOW_TOL)
     if ctx.window_start <= ctx.settling or np.count_nonzero(part) < 2:
         return {}
     Q, Y = h.recorded("Q")[part], h.recorded("Y")[part]
-    dt, ds = ctx.dt, ctx.dt * ctx.speed
-    sum_y = [sliding_mean_max(Y[:, left] - Y[:, right], ds, SLIDING_WINDOW_M, dt) for left, right in ctx.wheelsets]
-    yq = [sliding_mean_max(y_over_q(Y[:, i], Q[:, i]), ds, SLIDING_WINDOW_M, dt) for i in range(Q.shape[1])]
+    sum_y, yq = sliding_safety_values(ctx, Q, Y)
     return {"Y_over_Q_2m": max(yq), "sum_Y_2m_kN": max(sum_y) / 1e3, "Y_max_kN": float(np.max(np.abs(Y))) / 1e3,
             "Q_max_kN": float(np.max(Q)) / 1e3}
 
@@ -324,6 +320,30 @@ def wear_and_rcf(t, tg, tgns, period: float) -> dict:
     return out
 
 
+def sliding_safety_values(ctx: RunContext, Q: np.ndarray, Y: np.ndarray) -> tuple[list, list]:
+    """The EN 14363:2016 (7.6) sliding values of a stretch of record: per wheelset the largest 2 m sliding mean of
+    the 20 Hz low-passed track-shift force Y_L - Y_R (N), per wheel that of Y/Q.
+
+    Parameters
+    ----------
+    ctx : RunContext
+        ``wheelsets`` (left, right wheel pairs), ``dt`` (s), ``speed`` (m/s).
+    Q, Y : ndarray, shape (n, nw)
+        Vertical and lateral force of every wheel (N) at every step of the stretch; Y + toward the field side.
+
+    Returns
+    -------
+    tuple of list
+        (sum Y per wheelset (N), (Y/Q)_2m per wheel).
+    """
+    from ..damage.quasistatic import sliding_mean_max
+
+    dt, ds = ctx.dt, ctx.dt * ctx.speed
+    sum_y = [sliding_mean_max(Y[:, left] - Y[:, right], ds, SLIDING_WINDOW_M, dt) for left, right in ctx.wheelsets]
+    yq = [sliding_mean_max(y_over_q(Y[:, i], Q[:, i]), ds, SLIDING_WINDOW_M, dt) for i in range(Q.shape[1])]
+    return sum_y, yq
+
+
 def running_safety(h: Histories, ctx: RunContext, Q: np.ndarray, Y: np.ndarray) -> dict:
     """Running safety on the evaluation window (EN 14363:2016, 7.6): per wheelset the track shift force sum Y
     (20 Hz low-pass, 2 m sliding mean) against Prud'homme's limit 10 + P0/3 kN, per wheel (Y/Q)_2m against 0.8, and
@@ -344,13 +364,9 @@ def running_safety(h: Histories, ctx: RunContext, Q: np.ndarray, Y: np.ndarray) 
     dict
         The ``sum_Y_2m_*``, ``Y_over_Q_2m_*`` and ``gauge_*`` keys (kN, 1, mm).
     """
-    from ..damage.quasistatic import sliding_mean_max
     from ..safety import Y_OVER_Q_LIMIT, prudhomme_limit
 
-    dt, ds = ctx.dt, ctx.dt * ctx.speed
-    # wheel pairs of a wheelset: (L, R); Y is + toward the field side of each wheel
-    sum_y = [sliding_mean_max(Y[:, left] - Y[:, right], ds, SLIDING_WINDOW_M, dt) for left, right in ctx.wheelsets]
-    yq = [sliding_mean_max(y_over_q(Y[:, i], Q[:, i]), ds, SLIDING_WINDOW_M, dt) for i in range(len(ctx.wheel_names))]
+    sum_y, yq = sliding_safety_values(ctx, Q, Y)
     sy_lim = prudhomme_limit(2.0 * ctx.static_wheel_load)
     out = {
         "sum_Y_2m_kN": max(sum_y) / 1e3,
@@ -433,4 +449,4 @@ def run_inputs(ctx: RunContext, wall_s: float) -> dict:
 
 __all__ = ["summarize", "full_model_summary", "vertical_model_summary", "evaluation_window", "mean_with_ci95",
            "peak_force_damage", "y_over_q", "lateral_force_values", "wear_and_rcf", "running_safety",
-           "gauge_widening", "run_inputs", "transition_peaks"]
+           "gauge_widening", "run_inputs", "transition_peaks", "sliding_safety_values"]

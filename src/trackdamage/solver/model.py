@@ -167,7 +167,7 @@ class Model:
         Parameters
         ----------
         tables : dict of int to DefectTable
-            Wheel index -> defect table (``x0``, ``ds``, ``period`` in m; ``drop`` in m).
+            Wheel index -> defect table (``x0``, ``ds``, ``period`` in m; ``drop`` in m; ``drop_at``).
         phase : float
             Rolled distance of the wheels at t = 0 [m].
         active_from : float
@@ -199,13 +199,9 @@ class Model:
 
 
 def _zero_near(table, rolled: float, half_width: float = 0.02) -> bool:
-    """Whether a defect table's drop is exactly zero within ``half_width`` (m) of rolled distance ``rolled`` (m),
-    periodic in its period, by linear interpolation of the table."""
-    x = rolled + np.linspace(-half_width, half_width, 41)
-    p = table.period
-    u = x - p * np.floor((x + 0.5 * p) / p)
-    grid = table.x0 + table.ds * np.arange(len(table.drop))
-    return bool(np.all(np.interp(u, grid, np.asarray(table.drop), left=table.drop[0], right=table.drop[-1]) == 0.0))
+    """Whether a defect table's drop (:meth:`trackdamage.defects.DefectTable.drop_at`, the kernel's own
+    interpolation) is exactly zero within ``half_width`` (m) of rolled distance ``rolled`` (m)."""
+    return bool(np.all(table.drop_at(rolled + np.linspace(-half_width, half_width, 41)) == 0.0))
 
 
 def external_forces(dm: DofMap, bodies, gravity: float, torques: dict[str, float] | None):

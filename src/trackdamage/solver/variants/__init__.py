@@ -20,7 +20,7 @@ module; the module is imported, and its kernel compiled or loaded from the cache
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import ModuleType
 from typing import Any, Callable
 
@@ -71,7 +71,6 @@ class RunSetup:
     creep_mode: str = "table"
     gravity: float = 9.81
     x_lead: float = 0.0
-    extra: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
